@@ -261,20 +261,18 @@ def main():
         print(f"  {d['formulation']:20s} dx={d['dx']:<6g} {d['settings']:10s} {d['status']:9s} points {d['points_compared']}/"
               f"{d['points_available']}  max {100 * d['max_rel_deviation']:6.1f} %  mean "
               f"{100 * d['mean_rel_deviation']:6.1f} %  (signed {100 * d['mean_signed_deviation']:+6.1f} %)")
-    # A defect: a crash or a non-finite value in any run, or - at the scene's defaults (no extra
-    # settings) - a run that finished with a particle outside the walls. A sensitivity run whose
-    # jet overtops the walls is reported, not failed: the tank is open at the top.
+    # A defect: a crash, a non-finite value in any run, or a run that finished `ok` with a particle
+    # through a wall or over it (the scene ends such a run as unstable at the step it happens,
+    # naming the particle: wall_failure = stop, its default). An `unstable` run is a finding,
+    # reported in stability.csv and paper/dam_break.md, not a defect.
     defects = [s for s in stability if s["crashed"] or s["nonfinite_values_in_series"] or
-               (not s["settings"] and s["status"] == "ok" and (s["max_penetrated"] or s["max_escaped"]))]
+               (s["status"] == "ok" and (s["max_penetrated"] or s["max_escaped"]))]
     for s in defects:
         print(f"DEFECT: {s['formulation']} dx={s['dx']}: {s}", file=sys.stderr)
     for s in stability:
-        if s["settings"] and (s["max_penetrated"] or s["max_escaped"]):
-            print(f"note: {s['formulation']} dx={s['dx']} {s['settings']}: penetrated {s['max_penetrated']}, "
-                  f"escaped {s['max_escaped']} (over the tops of the walls)", file=sys.stderr)
-        elif s["status"] != "ok" and (s["max_penetrated"] or s["max_escaped"]):
-            print(f"note: {s['formulation']} dx={s['dx']} ({s['status']}) had particles outside the walls before "
-                  f"it stopped: penetrated {s['max_penetrated']}, escaped {s['max_escaped']}", file=sys.stderr)
+        if s["status"] != "ok":
+            print(f"note: {s['formulation']} dx={s['dx']} {s['settings']}: {s['status']} at T = {s['T_reached']}: "
+                  f"{s['message']}", file=sys.stderr)
     return 1 if defects else 0
 
 

@@ -83,8 +83,14 @@ def main():
         w.writeheader()
         w.writerows(rows)
 
+    # Defects: a crash, a non-finite value, or a run that finished `ok` with a particle through a
+    # wall or over it (the scene stops such a run as unstable, naming the particle). An unstable
+    # run is a finding, printed here and reported in paper/dam_break.md.
     bad = [r for r in rows if r["exit_code"] not in (0, 1) or r["nonfinite_values_in_series"] or
            (r["status"] == "ok" and (r["max_penetrated"] or r["max_escaped"]))]
+    for r in rows:
+        if r["status"] != "ok":
+            print(f"note: {r['formulation']}: {r['status']}: {r.get('message', '')}", file=sys.stderr)
     for r in bad:
         print(f"DEFECT: {r}", file=sys.stderr)
     return 1 if bad else 0

@@ -150,6 +150,17 @@ TankPlace tank_place(const DamBreakGeometry& g, double x, double y) {
   return TankPlace::inside;
 }
 
+std::string TankContainment::violation(const Eigen::Matrix<double, kSceneDim, 1>& x) const {
+  switch (tank_place(g_, x[0], x[1])) {
+    case TankPlace::inside: return {};
+    case TankPlace::penetrated:
+      return fmt::format("passed through a wall of boundary particles (at x = {:.4g}, y = {:.4g} m)", x[0], x[1]);
+    case TankPlace::escaped:
+      return fmt::format("escaped over the walls (y = {:.4g} m > tank_height = {:g} m)", x[1], g_.tank_height);
+  }
+  return {};
+}
+
 double tait_internal_energy(const TaitEos& e, double rho) {
   // d e / d rho = p / rho^2 with p = B ((rho/rho0)^gamma - 1) + p_b, integrated from rho0.
   const double g = e.gamma, r0 = e.rho0;
@@ -251,6 +262,9 @@ void DamBreakScene::declare_parameters(ParameterSet& p) const {
   p.declare_real("h_factor", 1.3, 0.5, 4.0, "smoothing length h in units of dx");
   p.declare_real("lj_D", 0.0, 0.0, 1.0e9, "wall strength D of eq. 40, m^2/s^2; 0 (default): 5 g H, the paper's");
   p.declare_real("lj_r0", 0.0, 0.0, 1.0e3, "wall-force reach r0 of eq. 40, m; 0 (default): dx, the paper's");
+  p.declare_choice("wall_failure", "stop", {"stop", "count"},
+                   "a fluid particle through a wall or over it: stop (the run ends unstable, naming it) or "
+                   "count (only counted in series.csv: penetrated, escaped)");
   if (slope_) {
     p.declare_real("slope_start", d.slope_start, 0.0, 1.0e4, "x of the slope's foot, m (>= column_width)");
     p.declare_real("slope_angle_deg", d.slope_angle_deg, 0.0, 90.0, "slope inclination, degrees, in (0, 90)");
@@ -299,11 +313,12 @@ SceneSetup DamBreakScene::build(const ParameterSet& p) const {
   model->eos.gamma = p.real("gamma");
   model->eos.B = TaitEos::stiffness_for(p.real("c0_factor") * v_max, model->eos.rho0, model->eos.gamma);
   model->h = p.real("h_factor") * dx;
-  // A particle this far outside the tank has blown up (one that merely tunnels or overtops is
-  // counted by the diagnostics first): the run ends as unstable.
+  // A particle this far outside the tank has blown up: the run ends as unstable. With
+  // wall_failure = stop (the default) one that tunnels or overtops ends it already.
   const double margin = g.tank_length + g.tank_height;
   model->domain_lo << -margin, -margin;
   model->domain_hi << g.tank_length + margin, g.tank_height + margin;
+  if (p.choice("wall_failure") == "stop") model->containment = std::make_shared<TankContainment>(g);
 
   const long nx = g.columns(), ny = g.rows(), n = nx * ny;
   SceneSetup s;

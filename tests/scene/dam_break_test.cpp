@@ -13,8 +13,10 @@
 #include <fmt/format.h>
 
 #include "molsph/core/error.hpp"
+#include "molsph/core/sph_system.hpp"
 #include "molsph/driver/run.hpp"
 #include "molsph/formulation/registry.hpp"
+#include "molsph/neighbour/registry.hpp"
 #include "molsph/physics/gravity.hpp"
 #include "molsph/physics/lennard_jones_wall.hpp"
 #include "molsph/scene/dam_break.hpp"
@@ -264,6 +266,51 @@ BOOST_AUTO_TEST_CASE(diagnostics_on_a_hand_made_state) {
   // penetrated; particle 5 above the walls: escaped; 7 is 0.005 in front of the far wall: inside.
   BOOST_TEST(col("penetrated") == 2.0);
   BOOST_TEST(col("escaped") == 1.0);
+}
+
+// wall_failure = stop (the default): a fluid particle behind a wall or above the walls ends the
+// run at the step that put it there, as unstable, naming the particle and what happened; with
+// wall_failure = count the same states pass (they are only counted in series.csv).
+BOOST_AUTO_TEST_CASE(a_particle_outside_the_tank_stops_the_run) {
+  const DamBreakScene scene(true);
+  for (const bool stop : {true, false}) {
+    ParameterSet p = params_for(scene, {"dx=0.1", stop ? "wall_failure=stop" : "wall_failure=count"});
+    SceneSetup s = scene.build(p);
+    BOOST_TEST((s.model->containment != nullptr) == stop);
+    const double support = 2.0 * s.model->h;
+    SphSystem<2> sys(s.model, make_formulation<2>("standard", "cubic-spline", *s.model),
+                     make_neighbour_search<2>("cell-list"), support, 0.1 * support);
+    std::vector<double> y(static_cast<std::size_t>(sys.size()));
+    StateView<2> v(sys.layout(), y.data());
+    v.v = s.v;
+    v.x = s.x;
+    v.rho = s.rho;
+    BOOST_CHECK_NO_THROW(sys.check_state(0.0, y.data()));  // the initial column is inside
+    const auto expect = [&](const Eigen::Vector2d& where, const std::string& needle) {
+      const Eigen::Vector2d keep = v.x.col(7);
+      v.x.col(7) = where;
+      if (!stop) {
+        BOOST_CHECK_NO_THROW(sys.check_state(0.5, y.data()));
+      } else {
+        try {
+          sys.check_state(0.5, y.data());
+          BOOST_ERROR("no UnstableError for a particle at " << where.transpose());
+        } catch (const UnstableError& e) {
+          const std::string m = e.what();
+          BOOST_TEST(m.find("particle 7 ") == 0, m);
+          BOOST_TEST(m.find(needle) != std::string::npos, m);
+          BOOST_TEST(m.find("t = 0.5") != std::string::npos, m);
+        }
+      }
+      v.x.col(7) = keep;
+    };
+    // The boundary lines lie r0 - dx/2 = 0.05 behind the surfaces (r0 = dx = 0.1).
+    expect({0.5, -0.06}, "passed through a wall");   // under the floor's line
+    expect({-0.06, 0.5}, "passed through a wall");   // behind the back wall's
+    expect({4.06, 7.0}, "passed through a wall");    // behind the far wall's
+    expect({3.5, 1.0}, "passed through a wall");     // under the slope's (foot at x = 2, 45 degrees)
+    expect({1.0, 8.01}, "escaped over the walls");   // above tank_height = 8
+  }
 }
 
 // With the slope, "touching the bottom" follows the slope, and runup is the highest centre of

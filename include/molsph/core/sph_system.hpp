@@ -80,6 +80,12 @@ class SphSystem final : public OdeSystem {
       if (!(y.rho[i] > 0.0))
         throw UnstableError(fmt::format("particle {} has non-positive density at t = {:.6g}", i, t), i);
     }
+    if (const auto* region = model_->containment.get()) {
+      for (long i = 0; i < y.particles(); ++i) {
+        const std::string what = region->violation(y.x.col(i));
+        if (!what.empty()) throw UnstableError(fmt::format("particle {} {} at t = {:.6g}", i, what, t), i);
+      }
+    }
   }
 
   [[nodiscard]] std::optional<KinematicStructure> kinematics() const override {

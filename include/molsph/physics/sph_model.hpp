@@ -4,7 +4,9 @@
 
 #include <Eigen/Core>
 #include <limits>
+#include <memory>
 
+#include "molsph/physics/containment.hpp"
 #include "molsph/physics/tait_eos.hpp"
 
 namespace molsph {
@@ -48,6 +50,9 @@ struct SphModel {
       Eigen::Matrix<double, Dim, 1>::Constant(-std::numeric_limits<double>::infinity());
   Eigen::Matrix<double, Dim, 1> domain_hi =
       Eigen::Matrix<double, Dim, 1>::Constant(std::numeric_limits<double>::infinity());
+  // The region the scene's walls hold the fluid in (null: no walls, nothing checked). Checked
+  // after every accepted step; a particle outside ends the run as unstable.
+  std::shared_ptr<const Containment<Dim>> containment;
 
   [[nodiscard]] long particles() const { return mass.size(); }
 };

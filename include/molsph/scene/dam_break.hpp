@@ -77,6 +77,18 @@ enum class TankPlace { inside, penetrated, escaped };
 /// penetrated: otherwise behind a boundary-particle line (back wall, floor, slope, far wall).
 TankPlace tank_place(const DamBreakGeometry& g, double x, double y);
 
+/// The tank as the region the walls hold the fluid in (physics/containment.hpp): a particle that
+/// penetrated a wall or escaped over it ends the run as unstable (the scene's default,
+/// `wall_failure = stop`; `count` only counts them in series.csv, for studies of the failure).
+class TankContainment final : public Containment<kSceneDim> {
+ public:
+  explicit TankContainment(const DamBreakGeometry& g) : g_(g) {}
+  [[nodiscard]] std::string violation(const Eigen::Matrix<double, kSceneDim, 1>& x) const override;
+
+ private:
+  DamBreakGeometry g_;
+};
+
 /// The dam break's measures (paper/dam_break.md defines each):
 ///   T = t sqrt(2 g / L); front = largest x_i + dx/2 over fluid touching the bottom (centre
 ///   closer than dx to the floor or slope surface), from the back wall; Z = front / L;
