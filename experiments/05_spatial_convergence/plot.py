@@ -48,34 +48,41 @@ def main():
     for r in rows:
         if r["formulation"] not in forms:
             forms.append(r["formulation"])
-    main_rows = [r for r in rows if mx.fnum(r["cfl"]) == 0.3]
-    # one row per formulation and resolution: the longest run (a probe to 0.008 s that failed is
-    # superseded by the run to the comparison time)
+    # one row per formulation, CFL number and resolution: the longest run (a probe to 0.008 s that
+    # failed is superseded by the run to the comparison time)
     best = {}
-    for r in main_rows:
-        key = (r["formulation"], r["target_particles"])
+    for r in rows:
+        key = (r["formulation"], mx.fnum(r["cfl"]), r["target_particles"])
         if key not in best or (r["status"] == "ok" and best[key]["status"] != "ok"):
             best[key] = r
     main_rows = list(best.values())
     t_compare = next((mx.fnum(r["t_compare"]) for r in rows), math.nan)
-    rates = []
+    series = []  # (formulation, cfl) with at least three resolutions
     for f in forms:
-        g = sorted([r for r in main_rows if r["formulation"] == f], key=lambda r: mx.fnum(r["particles"]))
+        for c in sorted({mx.fnum(r["cfl"]) for r in main_rows if r["formulation"] == f}, reverse=True):
+            if sum(1 for r in main_rows if r["formulation"] == f and mx.fnum(r["cfl"]) == c) >= 3:
+                series.append((f, c))
+
+    def counts(r, key):  # measures at t_end count only for runs to the paper's end time
+        return "compare" in key or (r["status"] == "ok" and abs(mx.fnum(r["t_end"]) - PAPER_T) < 1e-12)
+
+    measures = MEASURES if t_compare < PAPER_T - 1e-12 else MEASURES[:4]  # at t_end = t_compare: no duplicates
+    rates = []
+    for f, c in series:
+        g = sorted([r for r in main_rows if r["formulation"] == f and mx.fnum(r["cfl"]) == c],
+                   key=lambda r: mx.fnum(r["particles"]))
         dx = [mx.fnum(r["dx_mean"]) for r in g]
-        ok = [r["status"] == "ok" for r in g]
-        for key, _ in MEASURES:
-            # measures at t_end count only for runs to the paper's end time
-            e = [mx.fnum(r[key]) if ("compare" in key or (k and abs(mx.fnum(r["t_end"]) - PAPER_T) < 1e-12))
-                 else math.nan for r, k in zip(g, ok)]
+        for key, _ in measures:
+            e = [mx.fnum(r[key]) if counts(r, key) else math.nan for r in g]
             p_all, n_all = mx.fit_order(dx, e)
             valid = [(x, y) for x, y in zip(dx, e) if math.isfinite(y) and y > 0]
             p_fine, n_fine = mx.fit_order([v[0] for v in valid[-3:]], [v[1] for v in valid[-3:]])
-            rates.append({"formulation": f, "measure": key, "rate_all": p_all, "points_all": n_all,
+            rates.append({"formulation": f, "cfl": c, "measure": key, "rate_all": p_all, "points_all": n_all,
                           "rate_finest3": p_fine, "points_finest3": n_fine,
                           "particles": " ".join(str(int(mx.fnum(r["particles"]))) if r["particles"] else "?" for r in g),
                           "errors": " ".join(f"{x:.3g}" for x in e),
                           "failed": " ".join(f"{r['target_particles']}:{r['status']}" for r in g if r["status"] != "ok")})
-    cols = ["formulation", "measure", "rate_all", "points_all", "rate_finest3", "points_finest3", "particles",
+    cols = ["formulation", "cfl", "measure", "rate_all", "points_all", "rate_finest3", "points_finest3", "particles",
             "errors", "failed"]
     mx.write_table(out / "rates.csv", cols, rates)
     # the table of errors per resolution
@@ -93,41 +100,42 @@ def main():
                              "max_ab_error", "a_extent_error", "a_error(t_compare)", "ab_error(t_compare)",
                              "steps", "wall s"], table_rows))
     md += "\n\nRates p in err ~ dx^p (least squares; all resolutions / finest three):\n\n" + mx.markdown_table(
-        ["formulation", "measure", "p (all; points)", "p (finest 3)"],
-        [[r["formulation"], r["measure"], f"{r['rate_all']:.2f} ({r['points_all']})",
+        ["formulation", "CFL", "measure", "p (all; points)", "p (finest 3)"],
+        [[r["formulation"], r["cfl"], r["measure"], f"{r['rate_all']:.2f} ({r['points_all']})",
           f"{r['rate_finest3']:.2f}"] for r in rates])
     (out / "spatial.md").write_text(md + "\n")
     print(md)
-    fig, axes = plt.subplots(2, 4, figsize=(17, 8), squeeze=False)
-    flat = [axes[0][0], axes[0][1], axes[0][2], axes[0][3], axes[1][0], axes[1][1], axes[1][2]]
-    axes[1][3].axis("off")
-    for ax, (key, label) in zip(flat, MEASURES):
+    nrow = 2 if len(measures) > 4 else 1
+    fig, axes = plt.subplots(nrow, 4, figsize=(17, 4.2 * nrow + 0.4), squeeze=False)
+    flat = [a for row in axes for a in row]
+    for a in flat[len(measures):]:
+        a.axis("off")
+    for ax, (key, label) in zip(flat, measures):
         label = label.replace("t_compare", f"t = {t_compare:g} s")
-        for i, f in enumerate(forms):
-            g = sorted([r for r in main_rows if r["formulation"] == f and math.isfinite(mx.fnum(r[key])) and
-                        ("compare" in key or (r["status"] == "ok" and abs(mx.fnum(r["t_end"]) - PAPER_T) < 1e-12))],
-                       key=lambda r: mx.fnum(r["particles"]))
+        for f, c in series:
+            i = forms.index(f)
+            g = sorted([r for r in main_rows if r["formulation"] == f and mx.fnum(r["cfl"]) == c and
+                        math.isfinite(mx.fnum(r[key])) and counts(r, key)], key=lambda r: mx.fnum(r["particles"]))
             if not g:
                 continue
-            rate = next(x["rate_all"] for x in rates if x["formulation"] == f and x["measure"] == key)
-            if not g:
-                continue
-            ax.loglog([mx.fnum(r["dx_mean"]) for r in g], [mx.fnum(r[key]) for r in g], "o-", color=f"C{i}",
-                      label=f"{f} (p = {rate:.2f})")
-            for r in rows:
-                if (r["formulation"] == f and mx.fnum(r["cfl"]) != 0.3 and math.isfinite(mx.fnum(r[key])) and
-                        ("compare" in key or abs(mx.fnum(r["t_end"]) - PAPER_T) < 1e-12)):
-                    ax.loglog([mx.fnum(r["dx_mean"])], [mx.fnum(r[key])], "x", color=f"C{i}", ms=8)
-            bad = [r for r in main_rows if r["formulation"] == f and r["status"] != "ok"]
-            for r in bad:
-                ax.axvline(mx.fnum(r["dx_mean"]), color=f"C{i}", ls=":", lw=0.8)
+            rate = next(x["rate_all"] for x in rates if x["formulation"] == f and x["cfl"] == c and x["measure"] == key)
+            ax.loglog([mx.fnum(r["dx_mean"]) for r in g], [mx.fnum(r[key]) for r in g], "o-" if c == 0.3 else "x--",
+                      color=f"C{i}", label=f"{f}, CFL {c:g} (p = {rate:.2f})")
+        for r in main_rows:  # single runs off the series (the CFL 0.1 control where no series was needed)
+            f, c = r["formulation"], mx.fnum(r["cfl"])
+            if (f, c) not in series and math.isfinite(mx.fnum(r[key])) and counts(r, key):
+                ax.loglog([mx.fnum(r["dx_mean"])], [mx.fnum(r[key])], "x", color=f"C{forms.index(f)}", ms=8)
+        for r in main_rows:
+            if r["status"] != "ok":
+                ax.axvline(mx.fnum(r["dx_mean"]), color=f"C{forms.index(r['formulation'])}", ls=":", lw=0.8)
         ax.set_xlabel("mean particle spacing dx [m]")
         ax.set_title(label, fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
-    axes[0][0].set_ylabel("error")
-    axes[1][0].set_ylabel("error")
-    fig.suptitle("elliptical drop: error against the exact solution (modified Euler, CFL 0.3; x: CFL 0.1)",
+    for row in axes:
+        row[0].set_ylabel("error")
+    fig.suptitle("elliptical drop: error against the exact solution (modified Euler; solid: CFL 0.3, "
+                 "dashed / x: CFL 0.1; dotted verticals: runs that failed)",
                  fontsize=10)
     fig.tight_layout()
     png = out / "spatial_convergence.png"

@@ -10,7 +10,9 @@ The paper's end time is t = 0.008 s. A formulation that does not survive it at t
 particles is run to a common comparison time instead (80 % of the earliest failure, on a 0.5 ms
 grid), and every formulation's errors are also read at that time from series.csv, so the
 formulations are compared at one time. A control at 1308 particles repeats each formulation at
-CFL 0.1, so the temporal part of the error can be read off.
+CFL 0.1; where its a_error differs from the CFL-0.3 run's by more than 10 %, the time step
+contaminates the spatial error and that formulation gets a second series at CFL 0.1 (up to 20000
+particles, for the budget).
 
 Writes OUT/spatial.csv (one row per run, with provenance) and OUT/crashes.txt (defects only).
 
@@ -34,6 +36,7 @@ FULL_N = [500, 1308, 3000, 8000, 20000, 50000]
 QUICK_N = [100, 300, 800]
 PAPER_N, PAPER_T = 1308, 0.008
 CONTROL_CFL = 0.1
+SECOND_SERIES_MAX_N = 20000
 OUTPUT_EVERY = 1e-4  # 80 outputs to the paper's end time; every multiple of 0.5 ms is an output time
 
 COLUMNS = ["mode", "formulation", "target_particles", "particles", "dx_mean", "h", "cfl", "t_end", "t_reached",
@@ -128,16 +131,33 @@ def main():
     t_compare = PAPER_T if earliest >= PAPER_T else max(0.0005, math.floor(0.8 * earliest / 0.0005) * 0.0005)
     print(f"comparison time {t_compare:g} s (earliest end at {n_probe} particles: {earliest:.4g} s)", flush=True)
     t_end = {f: PAPER_T if reached[f] >= PAPER_T else t_compare for f in forms}
+    main_at_probe = {}
     for form, r in probes.items():
-        log_row(r, t_compare, opt.quick, log)  # a failed probe stays in the table as the record of its failure
-    # 3. every resolution, smallest first; the control at CFL 0.1 at the paper's resolution
+        row = log_row(r, t_compare, opt.quick, log)  # a failed probe stays in the table as its record
+        if t_end[form] == PAPER_T:
+            main_at_probe[form] = mx.fnum(row["a_error_at_t_compare"])
+    for form in forms:
+        if t_end[form] < PAPER_T:  # the formulation's run to the comparison time at the probe resolution
+            row = log_row(one(form, n_probe, 0.3, t_end[form], opt.quick, out, crashes), t_compare, opt.quick, log)
+            main_at_probe[form] = mx.fnum(row["a_error_at_t_compare"])
+    # 3. the control at CFL 0.1 at the probe's resolution. Where it differs from CFL 0.3 by more
+    #    than 10 % of its own error, the time step contaminates the spatial error, and that
+    #    formulation gets a second series at CFL 0.1 (up to SECOND_SERIES_MAX_N, for the budget)
+    contaminated = set()
+    for form in forms:
+        ctrl = log_row(one(form, n_probe, CONTROL_CFL, t_end[form], opt.quick, out, crashes), t_compare,
+                       opt.quick, log)
+        e01, e03 = mx.fnum(ctrl["a_error_at_t_compare"]), main_at_probe.get(form, math.nan)
+        if not (math.isfinite(e01) and math.isfinite(e03)) or abs(e03 - e01) > 0.1 * e01:
+            contaminated.add(form)
+    print(f"formulations with a CFL {CONTROL_CFL} series: {sorted(contaminated) or 'none'}", flush=True)
+    # 4. every other resolution, smallest first
     for n in ns:
+        if n == n_probe:
+            continue
         for form in forms:
-            if n == n_probe and t_end[form] == PAPER_T:
-                continue  # the probe is this run
             log_row(one(form, n, 0.3, t_end[form], opt.quick, out, crashes), t_compare, opt.quick, log)
-        if n == n_probe and not opt.quick:
-            for form in forms:
+            if form in contaminated and n <= SECOND_SERIES_MAX_N:
                 log_row(one(form, n, CONTROL_CFL, t_end[form], opt.quick, out, crashes), t_compare, opt.quick, log)
     print(f"sweep finished in {time.time() - t0:.0f} s; {crashes.count} defect(s)", flush=True)
     return 3 if crashes.count else 0
