@@ -1,7 +1,8 @@
 // molsph: the command-line front end. Parses flags into RunOptions and hands them to the
 // driver; every listing is generated from the registries of scenes, formulations, integrators
-// and kernels. Exit status: 0 ok, 1 unstable or failed run, 2 bad input, 128 + N when
-// interrupted by signal N (SIGINT, SIGTERM) after writing every output.
+// and kernels. Exit status: 0 ok, 1 unstable or failed run, 2 bad input (a refused checkpoint
+// too), 128 + N when interrupted by signal N (SIGINT, SIGTERM) after writing every output and a
+// checkpoint.
 #include <algorithm>
 #include <cstdio>
 #include <exception>
@@ -30,6 +31,7 @@ usage:
   molsph list                      scenes, formulations, integrators, kernels
   molsph run SCENE [options]       run a scene
   molsph run SCENE --help          the scene's --set keys with defaults and meaning
+  molsph resume DIR [--quiet]      continue the run in DIR from DIR/checkpoint to its t_end
   molsph --version
 
 run options:
@@ -57,7 +59,20 @@ run options:
   --skin S               Verlet-list skin as a fraction of the support 2h (default 0.1; 0: search every evaluation)
   --threads N            OpenMP threads for the right-hand side (default 1)
   --vtk on|off           ParaView output: DIR/particles.pvd + DIR/vtk/*.vtp (default on)
+  --checkpoint-every DT  write DIR/checkpoint every DT of simulated time, s (default: only when
+                         SIGINT or SIGTERM end the run, which always write one)
   --quiet                no progress output
+
+checkpoints and resume:
+  DIR/checkpoint holds the state, the integrator's carried state, the diagnostics' maxima, the
+  series so far and the resolved configuration, with a checksum; it is replaced atomically.
+  'molsph resume DIR' continues to the original t_end and rewrites DIR's outputs. Fixed-step
+  runs (modified-euler, midpoint, verlet, and every table at --dt or --cfl) end bit for bit as
+  an uninterrupted run would; the SUNDIALS tables count one more rhs evaluation per resume.
+  Adaptive runs (--rtol, cvode-adams) restart the stepper with the last step as the first one:
+  the result agrees with an uninterrupted run within the tolerance, not bit for bit. A
+  missing, truncated or corrupt checkpoint, or one of another format, molsph version or commit,
+  scene or run, is refused (exit 2).
 )";
 
 std::string next_value(const std::vector<std::string>& args, std::size_t& k) {
@@ -178,7 +193,8 @@ int run_command(const std::vector<std::string>& raw_args, const std::string& com
       const std::string v = next_value(args, k);
       if (v != "on" && v != "off") throw InputError(fmt::format("--vtk must be on or off, got '{}'", v));
       o.vtk = v == "on";
-    } else if (a == "--quiet") o.quiet = true;
+    } else if (a == "--checkpoint-every") o.checkpoint_every = positive(a, next_value(args, k));
+    else if (a == "--quiet") o.quiet = true;
     else throw InputError(fmt::format("unknown option '{}' (see 'molsph run --help')", a));
   }
   if (help) {
@@ -198,6 +214,26 @@ int run_command(const std::vector<std::string>& raw_args, const std::string& com
 
   const RunResult r = run_simulation(o);
   fmt::print("{}: {} at t = {:.6g} s; outputs in {}\n", r.status, o.scene, r.t_reached, o.output.string());
+  if (!r.message.empty()) fmt::print(stderr, "molsph: {}\n", r.message);
+  if (r.status == "interrupted") return 128 + r.signal;
+  return r.status == "ok" ? 0 : 1;
+}
+
+/// `resume DIR [--quiet]`: continues the run in DIR from DIR/checkpoint.
+int resume_command(const std::vector<std::string>& args) {
+  std::string dir;
+  bool quiet = false;
+  for (std::size_t k = 1; k < args.size(); ++k) {
+    if (args[k] == "--quiet") quiet = true;
+    else if (args[k] == "--help" || args[k] == "-h") {
+      fmt::print("{}", kUsage);
+      return 0;
+    } else if (!args[k].starts_with("-") && dir.empty()) dir = args[k];
+    else throw InputError(fmt::format("unknown option '{}' for resume (usage: molsph resume DIR [--quiet])", args[k]));
+  }
+  if (dir.empty()) throw InputError("resume needs the run's output folder: molsph resume DIR");
+  const RunResult r = resume_simulation(dir, quiet);
+  fmt::print("{}: resumed run at t = {:.6g} s; outputs in {}\n", r.status, r.t_reached, dir);
   if (!r.message.empty()) fmt::print(stderr, "molsph: {}\n", r.message);
   if (r.status == "interrupted") return 128 + r.signal;
   return r.status == "ok" ? 0 : 1;
@@ -223,7 +259,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (args[0] == "run") return run_command(args, command_line);
-    throw InputError(fmt::format("unknown command '{}' (use list or run)", args[0]));
+    if (args[0] == "resume") return resume_command(args);
+    throw InputError(fmt::format("unknown command '{}' (use list, run or resume)", args[0]));
   } catch (const InputError& e) {
     fmt::print(stderr, "molsph: error: {}\n", e.what());
     return 2;

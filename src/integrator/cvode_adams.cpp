@@ -65,6 +65,13 @@ void CvodeAdams::initialize(OdeSystem& system, double t0, N_Vector y0, const Ste
   if (control.initial_dt > 0.0) check(CVodeSetInitStep(mem_, control.initial_dt), "CVodeSetInitStep");
 }
 
+void CvodeAdams::resume(OdeSystem& system, double t0, N_Vector y0, const StepControl& control,
+                        const IntegratorState& saved) {
+  initialize(system, t0, y0, control);
+  before_ = saved.stats;
+  if (saved.stats.last_dt > 0.0) check(CVodeSetInitStep(mem_, saved.stats.last_dt), "CVodeSetInitStep");
+}
+
 void CvodeAdams::advance_to(double t_out) {
   check(CVodeSetStopTime(mem_, t_out), "CVodeSetStopTime");
   while (t_ < t_out) {
@@ -90,9 +97,10 @@ IntegratorStats CvodeAdams::stats() const {
   CVodeGetNumErrTestFails(mem_, &err_fails);
   CVodeGetNumNonlinSolvConvFails(mem_, &conv_fails);
   CVodeGetLastStep(mem_, &s.last_dt);
-  s.steps = steps;
-  s.rhs_evaluations = evals;
-  s.rejected_steps = err_fails + conv_fails;
+  s.steps = before_.steps + steps;
+  s.rhs_evaluations = before_.rhs_evaluations + evals;
+  s.rejected_steps = before_.rejected_steps + err_fails + conv_fails;
+  if (steps == 0) s.last_dt = before_.last_dt;
   return s;
 }
 

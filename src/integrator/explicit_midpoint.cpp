@@ -1,5 +1,7 @@
 #include "molsph/integrator/explicit_midpoint.hpp"
 
+#include "molsph/core/error.hpp"
+
 namespace molsph {
 
 void ExplicitMidpoint::setup() {
@@ -8,6 +10,11 @@ void ExplicitMidpoint::setup() {
   k2_.assign(n, 0.0);
   y_mid_.assign(n, 0.0);
   k1_current_ = false;
+}
+
+void ExplicitMidpoint::restore(const std::vector<std::vector<double>>& vectors) {
+  if (!vectors.empty()) throw InputError("checkpoint of 'midpoint' must carry no vector");
+  setup();
 }
 
 const double* ExplicitMidpoint::derivative_for_step_rule() {

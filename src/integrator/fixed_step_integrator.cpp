@@ -21,6 +21,19 @@ void FixedStepIntegrator::initialize(OdeSystem& system, double t0, N_Vector y0,
   setup();
 }
 
+void FixedStepIntegrator::resume(OdeSystem& system, double t0, N_Vector y0, const StepControl& control,
+                                 const IntegratorState& saved) {
+  if (control.mode == StepControl::Mode::adaptive)
+    throw InputError(fmt::format("integrator '{}' has no error estimate: give --dt or --cfl, not --rtol", name()));
+  system_ = &system;
+  y_ = N_VGetArrayPointer_Serial(y0);
+  n_ = system.size();
+  t_ = t0;
+  control_ = control;
+  stats_ = saved.stats;
+  restore(saved.vectors);
+}
+
 void FixedStepIntegrator::advance_to(double t_out) {
   while (t_ < t_out) {
     double dt = control_.mode == StepControl::Mode::fixed

@@ -1,11 +1,19 @@
 #include "molsph/integrator/modified_euler.hpp"
 
+#include "molsph/core/error.hpp"
+
 namespace molsph {
 
 void ModifiedEuler::setup() {
   f_prev_.assign(static_cast<std::size_t>(n_), 0.0);
   y_pred_.assign(static_cast<std::size_t>(n_), 0.0);
   evaluate(t_, y_, f_prev_.data());  // F(y_0) stands in for the missing a_{-1/2}
+}
+
+void ModifiedEuler::restore(const std::vector<std::vector<double>>& vectors) {
+  if (vectors.size() != 1 || static_cast<long>(vectors[0].size()) != n_) throw InputError("checkpoint of 'modified-euler' must carry a_{n-1/2} (one vector)");
+  f_prev_ = vectors[0];
+  y_pred_.assign(static_cast<std::size_t>(n_), 0.0);
 }
 
 void ModifiedEuler::step(double dt) {

@@ -66,6 +66,37 @@ void SundialsRungeKutta::error_handler(int code, const char*, const char* functi
 }
 
 void SundialsRungeKutta::initialize(OdeSystem& system, double t0, N_Vector y0, const StepControl& control) {
+  create(system, t0, y0, control);
+  if (control.mode == StepControl::Mode::cfl) {
+    last_ydot_.assign(static_cast<std::size_t>(system.size()), 0.0);
+    system.rhs(t0, N_VGetArrayPointer_Serial(y0), last_ydot_.data());
+    extra_evaluations_ = 1;
+  }
+}
+
+void SundialsRungeKutta::resume(OdeSystem& system, double t0, N_Vector y0, const StepControl& control,
+                                const IntegratorState& saved) {
+  create(system, t0, y0, control);
+  before_ = saved.stats;
+  if (control.mode == StepControl::Mode::cfl) {
+    if (saved.vectors.size() != 1 || static_cast<long>(saved.vectors[0].size()) != system.size())
+      throw InputError(fmt::format("checkpoint of '{}' at a CFL step must carry the last derivative", name_));
+    last_ydot_ = saved.vectors[0];
+  }
+  if (control.mode == StepControl::Mode::adaptive && saved.stats.last_dt > 0.0) {
+    const bool erk = stepper_ == Stepper::erkstep;
+    check(erk ? ERKStepSetInitStep(mem_, saved.stats.last_dt) : ARKStepSetInitStep(mem_, saved.stats.last_dt),
+          "SetInitStep");
+  }
+}
+
+IntegratorState SundialsRungeKutta::save_state() const {
+  IntegratorState s{stats(), {}};
+  if (control_.mode == StepControl::Mode::cfl) s.vectors.push_back(last_ydot_);
+  return s;
+}
+
+void SundialsRungeKutta::create(OdeSystem& system, double t0, N_Vector y0, const StepControl& control) {
   system_ = &system;
   y_ = y0;
   t_ = t0;
@@ -104,11 +135,6 @@ void SundialsRungeKutta::initialize(OdeSystem& system, double t0, N_Vector y0, c
   } else {
     // Unused at a fixed step, but SUNDIALS requires tolerances to be set.
     check(erk ? ERKStepSStolerances(mem_, 1e-6, 1e-6) : ARKStepSStolerances(mem_, 1e-6, 1e-6), "SStolerances");
-  }
-  if (control.mode == StepControl::Mode::cfl) {
-    last_ydot_.assign(static_cast<std::size_t>(system.size()), 0.0);
-    system.rhs(t0, N_VGetArrayPointer_Serial(y0), last_ydot_.data());
-    extra_evaluations_ = 1;
   }
 }
 
@@ -156,9 +182,10 @@ IntegratorStats SundialsRungeKutta::stats() const {
     ARKStepGetNumErrTestFails(mem_, &fails);
     ARKStepGetLastStep(mem_, &s.last_dt);
   }
-  s.steps = steps;
-  s.rhs_evaluations = evals + extra_evaluations_;
-  s.rejected_steps = fails;
+  s.steps = before_.steps + steps;
+  s.rhs_evaluations = before_.rhs_evaluations + evals + extra_evaluations_;
+  s.rejected_steps = before_.rejected_steps + fails;
+  if (steps == 0) s.last_dt = before_.last_dt;
   return s;
 }
 

@@ -13,6 +13,17 @@ void VelocityVerlet::setup() {
   evaluate(t_, y_, f_.data());
 }
 
+void VelocityVerlet::restore(const std::vector<std::vector<double>>& vectors) {
+  const auto kin = system_->kinematics();
+  if (!kin) throw InputError("integrator 'verlet' needs a system with positions and velocities");
+  if (vectors.size() != 2 || static_cast<long>(vectors[0].size()) != n_ ||
+      static_cast<long>(vectors[1].size()) != kin->block_length)
+    throw InputError("checkpoint of 'verlet' must carry F and the velocity it was evaluated at");
+  f_ = vectors[0];
+  v_eval_ = vectors[1];
+  y_pred_.assign(static_cast<std::size_t>(n_), 0.0);
+}
+
 void VelocityVerlet::step(double dt) {
   const auto kin = *system_->kinematics();
   const long vo = kin.velocity_offset, xo = kin.position_offset, len = kin.block_length;

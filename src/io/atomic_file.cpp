@@ -27,4 +27,17 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   }
 }
 
+int remove_stale_temporaries(const std::filesystem::path& folder) {
+  int removed = 0;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(folder, ec)) {
+    const std::string name = e.path().filename().string();
+    const auto at = name.rfind(".tmp");
+    if (at == std::string::npos || at == 0 || at + 4 == name.size()) continue;
+    if (name.find_first_not_of("0123456789", at + 4) != std::string::npos) continue;
+    if (e.is_regular_file(ec) && std::filesystem::remove(e.path(), ec)) ++removed;
+  }
+  return removed;
+}
+
 }  // namespace molsph

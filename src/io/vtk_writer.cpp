@@ -1,5 +1,6 @@
 #include "molsph/io/vtk_writer.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <cstring>
@@ -125,7 +126,8 @@ std::string vtp_text(double t, const ConstStateView<2>& y, const SphModel<2>& mo
   return out;
 }
 
-VtkWriter::VtkWriter(std::filesystem::path folder, bool enabled) : folder_(std::move(folder)), enabled_(enabled) {
+VtkWriter::VtkWriter(std::filesystem::path folder, bool enabled, std::vector<std::pair<double, std::string>> resumed)
+    : folder_(std::move(folder)), enabled_(enabled), written_(std::move(resumed)) {
   if (!enabled_) return;
   const auto dir = folder_ / "vtk";
   std::error_code ec;
@@ -134,8 +136,11 @@ VtkWriter::VtkWriter(std::filesystem::path folder, bool enabled) : folder_(std::
   // Only this writer's own names: files of an earlier run would otherwise linger unlisted.
   for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
-    if (name.starts_with("particles_") && name.ends_with(".vtp")) std::filesystem::remove(e.path(), ec);
+    const bool kept = std::any_of(written_.begin(), written_.end(),
+                                  [&](const auto& w) { return w.second == "vtk/" + name; });
+    if (!kept && name.starts_with("particles_") && name.ends_with(".vtp")) std::filesystem::remove(e.path(), ec);
   }
+  if (!written_.empty()) write_collection();
 }
 
 void VtkWriter::write(double t, const ConstStateView<2>& y, const SphModel<2>& model,
@@ -144,6 +149,10 @@ void VtkWriter::write(double t, const ConstStateView<2>& y, const SphModel<2>& m
   const std::string relative = fmt::format("vtk/particles_{:06d}.vtp", written_.size());
   write_file_atomically(folder_ / relative, vtp_text(t, y, model, boundary));
   written_.emplace_back(t, relative);
+  write_collection();
+}
+
+void VtkWriter::write_collection() const {
   std::string pvd = fmt::format("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\" "
                                 "byte_order=\"{}\">\n  <Collection>\n",
                                 byte_order());

@@ -235,6 +235,23 @@ std::vector<std::pair<std::string, double>> DamBreakDiagnostics::summary() const
   return s;
 }
 
+std::vector<double> DamBreakDiagnostics::running_state() const {
+  std::vector<double> s = {max_penetrated_, max_escaped_, max_runup_, t_far_wall_};
+  s.insert(s.end(), last_.begin(), last_.end());
+  return s;
+}
+
+void DamBreakDiagnostics::restore_running_state(const std::vector<double>& s) {
+  if (s.size() != 4 && s.size() != 4 + columns().size())
+    throw InputError(fmt::format("checkpoint carries {} dam-break diagnostics, expected 4 or {}", s.size(),
+                                 4 + columns().size()));
+  max_penetrated_ = s[0];
+  max_escaped_ = s[1];
+  max_runup_ = s[2];
+  t_far_wall_ = s[3];
+  last_.assign(s.begin() + 4, s.end());
+}
+
 // ---- scenes ------------------------------------------------------------------------------------
 
 std::string DamBreakScene::description() const {

@@ -59,6 +59,26 @@ class DropDiagnostics final : public SceneDiagnostics {
     return last_;
   }
 
+  // [max_a_error, max_b_error, max_ab_error, exact solution's t, A, a, last measures...]: the
+  // exact solution is integrated on from the previous output, so its point is state too.
+  [[nodiscard]] std::vector<double> running_state() const override {
+    const auto e = exact_.value();
+    std::vector<double> s = {max_a_error_, max_b_error_, max_ab_error_, exact_.time(), e.A, e.a};
+    s.insert(s.end(), last_.begin(), last_.end());
+    return s;
+  }
+
+  void restore_running_state(const std::vector<double>& s) override {
+    if (s.size() != 6 && s.size() != 6 + columns().size())
+      throw InputError(fmt::format("checkpoint carries {} drop diagnostics, expected 6 or {}", s.size(),
+                                   6 + columns().size()));
+    max_a_error_ = s[0];
+    max_b_error_ = s[1];
+    max_ab_error_ = s[2];
+    exact_.restore(s[3], {s[4], s[5]});
+    last_.assign(s.begin() + 6, s.end());
+  }
+
   [[nodiscard]] std::vector<std::pair<std::string, double>> summary() const override {
     if (last_.empty()) return {};
     return {{"a", last_[0]},

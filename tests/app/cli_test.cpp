@@ -18,6 +18,8 @@
 #include <string>
 #include <utility>
 
+#include "molsph/io/checkpoint.hpp"
+
 namespace bdata = boost::unit_test::data;
 
 namespace {
@@ -27,7 +29,7 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
-Result molsph(const std::string& args) {
+Result molsph_cli(const std::string& args) {
   const std::string cmd = std::string(MOLSPH_BINARY) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   BOOST_REQUIRE(p);
@@ -64,6 +66,9 @@ const std::pair<std::string, std::string> kBadInput[] = {
     {"run elliptical-drop --threads 0", "--threads"},
     {"run elliptical-drop --bogus", "unknown option '--bogus'"},
     {"run elliptical-drop --output /proc/molsph-cannot-write", "cannot create output folder"},
+    {"run elliptical-drop --checkpoint-every 0", "--checkpoint-every must be positive, got 0"},
+    {"run elliptical-drop --checkpoint-every -1e-3", "--checkpoint-every must be positive, got -1e-3"},
+    {"run elliptical-drop --checkpoint-every inf", "--checkpoint-every: 'inf' is not a finite number"},
     {"frobnicate", "unknown command"},
 };
 
@@ -78,7 +83,7 @@ BOOST_AUTO_TEST_SUITE(command_line)
 BOOST_DATA_TEST_CASE(bad_input_is_one_line_and_exit_2, bdata::make(kBadInput), c) {
   const std::string dir = kOut + "_bad_input";
   std::filesystem::remove_all(dir);
-  const Result r = molsph(c.first + (c.first.find("--output") == std::string::npos &&
+  const Result r = molsph_cli(c.first + (c.first.find("--output") == std::string::npos &&
                                              c.first.find("--t-end") == std::string::npos
                                          ? " --output " + dir
                                          : ""));
@@ -90,11 +95,11 @@ BOOST_DATA_TEST_CASE(bad_input_is_one_line_and_exit_2, bdata::make(kBadInput), c
 }
 
 BOOST_AUTO_TEST_CASE(list_and_help) {
-  const Result list = molsph("list");
+  const Result list = molsph_cli("list");
   BOOST_TEST(list.status == 0);
   for (const char* name : {"elliptical-drop", "standard", "modified-euler", "dormand-prince", "cubic-spline"})
     BOOST_TEST(list.output.find(name) != std::string::npos, name);
-  const Result help = molsph("run elliptical-drop --help");
+  const Result help = molsph_cli("run elliptical-drop --help");
   BOOST_TEST(help.status == 0);
   for (const char* key : {"particles", "v0", "alpha", "beta", "xsph_epsilon"})
     BOOST_TEST(help.output.find(key) != std::string::npos, key);
@@ -102,7 +107,7 @@ BOOST_AUTO_TEST_CASE(list_and_help) {
 
 // A run past the stability limit exits 1 (not 0, not a crash) and says why.
 BOOST_AUTO_TEST_CASE(unstable_run_exits_1) {
-  const Result r = molsph("run elliptical-drop --cfl 3 --set particles=300 --output " + kOut + "_unstable");
+  const Result r = molsph_cli("run elliptical-drop --cfl 3 --set particles=300 --output " + kOut + "_unstable");
   BOOST_TEST(r.status == 1);
   BOOST_TEST(r.output.find("unstable") != std::string::npos, r.output);
 }
@@ -111,15 +116,15 @@ BOOST_AUTO_TEST_CASE(unstable_run_exits_1) {
 // given beside --config override the file.
 BOOST_AUTO_TEST_CASE(resolved_config_reruns_exactly) {
   const std::string a = kOut + "_config_a", b = kOut + "_config_b", c = kOut + "_config_c";
-  BOOST_TEST(molsph("run elliptical-drop --integrator bogacki-shampine --rtol 1e-5 --set particles=300 --set alpha=0.05 "
+  BOOST_TEST(molsph_cli("run elliptical-drop --integrator bogacki-shampine --rtol 1e-5 --set particles=300 --set alpha=0.05 "
                     "--t-end 0.002 --vtk off --output " + a).status == 0);
-  BOOST_TEST(molsph("run --config " + a + "/config.toml --output " + b).status == 0);
+  BOOST_TEST(molsph_cli("run --config " + a + "/config.toml --output " + b).status == 0);
   auto read = [](const std::string& p) {
     std::ifstream f(p);
     return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   };
   BOOST_TEST(read(a + "/final.csv") == read(b + "/final.csv"));
-  BOOST_TEST(molsph("run --config " + a + "/config.toml --dt 1e-5 --set alpha=0.1 --output " + c).status == 0);
+  BOOST_TEST(molsph_cli("run --config " + a + "/config.toml --dt 1e-5 --set alpha=0.1 --output " + c).status == 0);
   const std::string summary = read(c + "/summary.json");
   BOOST_TEST(summary.find("fixed dt = 1e-05 s") != std::string::npos);
   BOOST_TEST(summary.find("\"alpha\": \"0.1\"") != std::string::npos);
@@ -128,7 +133,9 @@ BOOST_AUTO_TEST_CASE(resolved_config_reruns_exactly) {
 
 // SIGTERM during a run: the step under way finishes, every output is written whole with
 // status interrupted, and the exit status is 128 + 15. Files are written by rename, so each
-// one left behind is complete: final.csv has a row per particle, series.csv whole rows.
+// one left behind is complete: final.csv has a row per particle, series.csv whole rows. A
+// checkpoint of the interrupted state is written too, without --checkpoint-every (resuming it
+// is tested in tests/driver/resume_test.cpp, at a size that finishes quickly).
 BOOST_AUTO_TEST_CASE(sigterm_ends_the_run_cleanly) {
   const std::string dir = kOut + "_sigterm";
   std::filesystem::remove_all(dir);
@@ -160,6 +167,12 @@ BOOST_AUTO_TEST_CASE(sigterm_ends_the_run_cleanly) {
   std::getline(series, header);
   const auto columns = std::count(header.begin(), header.end(), ',');
   while (std::getline(series, line)) BOOST_TEST(std::count(line.begin(), line.end(), ',') == columns);
+  const molsph::Checkpoint c = molsph::read_checkpoint(dir + "/checkpoint");  // passes its checksum
+  BOOST_TEST(c.particles == 20000);
+  const auto at = text.find("\"t_reached\": ");
+  BOOST_REQUIRE(at != std::string::npos);
+  BOOST_TEST(c.t == std::stod(text.substr(at + 13)));  // 17 digits: the very state of final.csv
+  BOOST_TEST(text.find("molsph resume") != std::string::npos, "the message says how to continue");
 }
 
 BOOST_AUTO_TEST_SUITE_END()

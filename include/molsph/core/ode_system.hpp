@@ -51,6 +51,8 @@ class OdeSystem {
 
   /// Number of right-hand-side evaluations made through rhs() so far.
   [[nodiscard]] long rhs_evaluations() const { return rhs_evaluations_; }
+  /// A run resumed from a checkpoint continues the count of the run it continues.
+  void restore_rhs_evaluations(long count) { rhs_evaluations_ = count; }
 
  protected:
   long rhs_evaluations_ = 0;

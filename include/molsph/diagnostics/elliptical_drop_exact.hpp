@@ -22,6 +22,15 @@ class EllipticalDropExact {
   /// The solution at time t >= 0 (calls with increasing t reuse the previous integration).
   Value at(double t);
 
+  /// Where the integration stands (the last t reached and the value there), and its restart
+  /// from such a point: a run resumed from a checkpoint continues the same RK4 steps.
+  [[nodiscard]] double time() const { return t_; }
+  [[nodiscard]] Value value() const { return s_; }
+  void restore(double t, Value s) {
+    t_ = t;
+    s_ = s;
+  }
+
   /// Central pressure p_c of the exact pressure field at the state (A, a), for density rho0.
   static double central_pressure(const Value& s, double rho0);
 

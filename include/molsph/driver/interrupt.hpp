@@ -1,6 +1,7 @@
 // SIGINT / SIGTERM end a run cleanly: the handler only records the signal; the driver checks
 // it after every accepted step, stops there with a valid state, writes every output with
-// `status: interrupted`, and exits with 128 + the signal number.
+// `status: interrupted` and DIR/checkpoint (with or without --checkpoint-every), so that
+// `molsph resume DIR` continues the run, and exits with 128 + the signal number.
 #pragma once
 
 namespace molsph {

@@ -3,8 +3,17 @@
 //   series.csv    t, the scene's measures and the formulation's counters at each output time
 //   final.csv     id,x,y,vx,vy,rho,p,m for every fluid particle at t_reached
 //   particles.pvd, vtk/particles_NNNNNN.vtp  ParaView files at every output (unless --vtk off)
+//   checkpoint    the state and all a run needs to continue (io/checkpoint.hpp), every
+//                 --checkpoint-every DT of simulated time and when SIGINT / SIGTERM end the run
 // Every file is written atomically; series.csv and summary.json are rewritten at every output
 // so that a run that ends early (unstable, error) keeps everything up to its last good state.
+//
+// Resuming (resume_simulation) rebuilds the run from the checkpoint's resolved options and
+// continues it to t_end in the same folder, rewriting the same files. With the one-step methods
+// and the SUNDIALS tables at a fixed or CFL step the resumed run ends bit for bit as the
+// uninterrupted one (only the SUNDIALS tables' rhs_evaluations count one evaluation more per
+// resume: the first stage at the restart). Adaptive SUNDIALS steppers restart from the state
+// with the last step as the first one; their result agrees within the tolerance, not bit for bit.
 #pragma once
 
 #include <filesystem>
@@ -35,6 +44,7 @@ struct RunOptions {
   int threads = 1;
   bool quiet = false;
   bool vtk = true;  // --vtk on|off: DIR/particles.pvd + DIR/vtk/*.vtp at every output
+  std::optional<double> checkpoint_every;  // --checkpoint-every DT, simulated seconds
   std::string command_line;
 };
 
@@ -43,10 +53,17 @@ struct RunResult {
   std::string message;
   double t_reached = 0.0;
   int signal = 0;      // the signal that interrupted the run, if any
+  std::filesystem::path checkpoint;  // the checkpoint this run left, if any
 };
 
 /// Runs the simulation. Throws InputError for invalid options before anything is computed.
 RunResult run_simulation(const RunOptions& options);
+
+/// Continues the run in `folder` from folder/checkpoint to its t_end, writing the same outputs
+/// there. Throws InputError, before anything is written, for a missing or refused checkpoint:
+/// truncated, corrupt, another format, molsph version or commit, or another run's (scene or
+/// configuration other than folder/config.toml's).
+RunResult resume_simulation(const std::filesystem::path& folder, bool quiet = false);
 
 /// The parameter set a run would resolve (scene keys + formulation keys), for --help.
 std::string scene_help(const std::string& scene, const std::string& formulation);

@@ -25,6 +25,11 @@ class CvodeAdams final : public Integrator {
   void advance_to(double t_out) override;
   [[nodiscard]] double time() const override { return t_; }
   [[nodiscard]] IntegratorStats stats() const override;
+  [[nodiscard]] IntegratorState save_state() const override { return {stats(), {}}; }
+  /// A new CVODE from y0 at t0, at order 1 with the saved last step as its first try: the
+  /// Nordsieck history is lost, so the result agrees with an uninterrupted run within rtol only.
+  void resume(OdeSystem& system, double t0, N_Vector y0, const StepControl& control,
+              const IntegratorState& saved) override;
 
  private:
   static int rhs_trampoline(double t, N_Vector y, N_Vector ydot, void* user_data);
@@ -37,6 +42,7 @@ class CvodeAdams final : public Integrator {
   SerialVector atol_;
   StepControl control_;
   double t_ = 0.0;
+  IntegratorStats before_;  // resumed: the statistics of the run up to t0
   std::string last_rhs_error_, last_solver_message_;
   std::exception_ptr pending_;
 };

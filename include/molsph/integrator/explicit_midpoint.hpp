@@ -17,6 +17,8 @@ class ExplicitMidpoint final : public FixedStepIntegrator {
   void setup() override;
   const double* derivative_for_step_rule() override;
   void step(double dt) override;
+  /// Nothing is carried: every step starts from F(t_n, y_n).
+  void restore(const std::vector<std::vector<double>>& vectors) override;
 
  private:
   std::vector<double> k1_, k2_, y_mid_;

@@ -15,10 +15,19 @@ class FixedStepIntegrator : public Integrator {
   void advance_to(double t_out) override;
   [[nodiscard]] double time() const override { return t_; }
   [[nodiscard]] IntegratorStats stats() const override { return stats_; }
+  [[nodiscard]] IntegratorState save_state() const override { return {stats_, carried()}; }
+  /// Bit for bit: the carried vectors are restored as they were, no evaluation is made.
+  void resume(OdeSystem& system, double t0, N_Vector y0, const StepControl& control,
+              const IntegratorState& saved) override;
 
  protected:
   /// Called once from initialize(); allocate work arrays here.
   virtual void setup() = 0;
+  /// What the next step reads besides y_ (a previous derivative), for a checkpoint.
+  [[nodiscard]] virtual std::vector<std::vector<double>> carried() const { return {}; }
+  /// Called once from resume() instead of setup(): allocate work arrays and take `vectors`
+  /// (as carried() gave them) without evaluating the right-hand side.
+  virtual void restore(const std::vector<std::vector<double>>& vectors) = 0;
   /// The derivative to use in the CFL rule at the current state (may evaluate it).
   virtual const double* derivative_for_step_rule() = 0;
   /// Advances y_ by dt from t_.

@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "molsph/core/ode_system.hpp"
 
@@ -43,6 +44,15 @@ struct IntegratorStats {
   double last_dt = 0.0;
 };
 
+/// What an integrator carries from one step to the next, as a checkpoint keeps it
+/// (io/checkpoint.hpp): the statistics so far and the method's carried vectors (the paper's
+/// scheme keeps a_{n-1/2}, Verlet its last derivative, the SUNDIALS tables at a CFL step the
+/// derivative their step rule reads). Taken between two steps, never inside one.
+struct IntegratorState {
+  IntegratorStats stats;
+  std::vector<std::vector<double>> vectors;
+};
+
 class Integrator {
  public:
   /// Called after every accepted (and checked) step with the time reached. It may throw to end
@@ -62,6 +72,17 @@ class Integrator {
 
   [[nodiscard]] virtual double time() const = 0;
   [[nodiscard]] virtual IntegratorStats stats() const = 0;
+
+  /// The state resume() needs to continue from time(), taken between two steps.
+  [[nodiscard]] virtual IntegratorState save_state() const = 0;
+
+  /// Instead of initialize(): continues from y0 at t0 with a state saved by save_state() of the
+  /// same integrator at t0. The one-step methods (modified Euler, midpoint, Verlet) and every
+  /// SUNDIALS table at a fixed or CFL step continue bit for bit; an adaptive SUNDIALS stepper
+  /// restarts from y0 with the saved last step as its first one (its error and order history
+  /// is lost), so its result agrees with an uninterrupted run within the tolerance only.
+  virtual void resume(OdeSystem& system, double t0, N_Vector y0, const StepControl& control,
+                      const IntegratorState& saved) = 0;
 
  protected:
   /// What every integrator does after an accepted step that reached t (on the way to t_out):

@@ -28,6 +28,8 @@ class ModifiedEuler final : public FixedStepIntegrator {
   void setup() override;
   const double* derivative_for_step_rule() override { return f_prev_.data(); }
   void step(double dt) override;
+  [[nodiscard]] std::vector<std::vector<double>> carried() const override { return {f_prev_}; }
+  void restore(const std::vector<std::vector<double>>& vectors) override;
 
  private:
   std::vector<double> f_prev_, y_pred_;

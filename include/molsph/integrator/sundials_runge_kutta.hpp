@@ -34,8 +34,17 @@ class SundialsRungeKutta final : public Integrator {
   void advance_to(double t_out) override;
   [[nodiscard]] double time() const override { return t_; }
   [[nodiscard]] IntegratorStats stats() const override;
+  [[nodiscard]] IntegratorState save_state() const override;
+  /// A new stepper from y0 at t0 (SUNDIALS' stage and controller history cannot be restored).
+  /// At a fixed or CFL step this is bit for bit: the first stage f(t0, y0) is evaluated afresh
+  /// (one evaluation more than an uninterrupted run counts), and the CFL rule reads the saved
+  /// derivative. Adaptive, the saved last step is the first step tried.
+  void resume(OdeSystem& system, double t0, N_Vector y0, const StepControl& control,
+              const IntegratorState& saved) override;
 
  private:
+  void create(OdeSystem& system, double t0, N_Vector y0, const StepControl& control);
+
   static int rhs_trampoline(double t, N_Vector y, N_Vector ydot, void* user_data);
   static void error_handler(int code, const char* module, const char* function, char* msg, void* data);
 
@@ -51,6 +60,7 @@ class SundialsRungeKutta final : public Integrator {
   double t_ = 0.0;
   std::vector<double> last_ydot_;  // CFL mode: derivative of the last evaluation, for the step rule
   long extra_evaluations_ = 0;     // CFL mode: the evaluation at t0
+  IntegratorStats before_;         // resumed: the statistics of the run up to t0
   std::string last_rhs_error_, last_solver_message_;
   std::exception_ptr pending_;
 };

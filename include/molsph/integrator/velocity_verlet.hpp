@@ -28,6 +28,8 @@ class VelocityVerlet final : public FixedStepIntegrator {
   void setup() override;
   const double* derivative_for_step_rule() override { return f_.data(); }
   void step(double dt) override;
+  [[nodiscard]] std::vector<std::vector<double>> carried() const override { return {f_, v_eval_}; }
+  void restore(const std::vector<std::vector<double>>& vectors) override;
 
  private:
   std::vector<double> f_;       // F as last evaluated: a_n, u_n, D_n

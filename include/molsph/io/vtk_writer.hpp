@@ -37,17 +37,24 @@ std::string base64_encode(const unsigned char* data, std::size_t size);
 class VtkWriter {
  public:
   /// `enabled = false` makes write() a no-op (`--vtk off`). Removes stale
-  /// DIR/vtk/particles_*.vtp files of an earlier run in the same folder.
-  VtkWriter(std::filesystem::path folder, bool enabled = true);
+  /// DIR/vtk/particles_*.vtp files of an earlier run in the same folder, except those in
+  /// `resumed` (time, path relative to the folder): a run resumed from a checkpoint continues
+  /// the files written before it, and the collection is rewritten to list exactly those.
+  VtkWriter(std::filesystem::path folder, bool enabled = true,
+            std::vector<std::pair<double, std::string>> resumed = {});
 
   /// Writes the next .vtp and rewrites the .pvd collection.
   void write(double t, const ConstStateView<2>& y, const SphModel<2>& model,
              const Eigen::Matrix<double, 2, Eigen::Dynamic>& boundary);
 
   [[nodiscard]] bool enabled() const { return enabled_; }
+  /// (time, path relative to the folder) of every file written, for a checkpoint.
+  [[nodiscard]] const std::vector<std::pair<double, std::string>>& written() const { return written_; }
   [[nodiscard]] std::filesystem::path collection_path() const { return folder_ / "particles.pvd"; }
 
  private:
+  void write_collection() const;
+
   std::filesystem::path folder_;
   bool enabled_;
   std::vector<std::pair<double, std::string>> written_;  // (time, path relative to folder)

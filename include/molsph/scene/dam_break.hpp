@@ -103,6 +103,9 @@ class DamBreakDiagnostics final : public SceneDiagnostics {
   [[nodiscard]] std::vector<std::string> columns() const override;
   std::vector<double> measure(double t, const ConstStateView<kSceneDim>& y) override;
   [[nodiscard]] std::vector<std::pair<std::string, double>> summary() const override;
+  /// [max_penetrated, max_escaped, max_runup, T_front_at_far_wall, last measures...]
+  [[nodiscard]] std::vector<double> running_state() const override;
+  void restore_running_state(const std::vector<double>& state) override;
 
  private:
   DamBreakGeometry g_;

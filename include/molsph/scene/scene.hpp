@@ -29,6 +29,12 @@ class SceneDiagnostics {
   virtual std::vector<double> measure(double t, const ConstStateView<kSceneDim>& y) = 0;
   /// Scalars for summary.json, for the last state measured (and maxima over all outputs).
   [[nodiscard]] virtual std::vector<std::pair<std::string, double>> summary() const = 0;
+  /// What measure() carries from one output to the next (the last measures, running maxima),
+  /// for a checkpoint: a resumed run restores it and reports the same summary as an
+  /// uninterrupted one. Empty for diagnostics without memory.
+  [[nodiscard]] virtual std::vector<double> running_state() const { return {}; }
+  /// Takes a vector running_state() gave; throws InputError if it does not fit.
+  virtual void restore_running_state(const std::vector<double>& state) { (void)state; }
 };
 
 struct SceneSetup {
