@@ -32,6 +32,7 @@
 #include "molsph/io/json_writer.hpp"
 #include "molsph/io/vtk_writer.hpp"
 #include "molsph/neighbour/registry.hpp"
+#include "molsph/scene/particle_order.hpp"
 #include "molsph/scene/scene.hpp"
 
 namespace molsph {
@@ -44,6 +45,7 @@ ParameterSet resolve_parameters(const Scene& scene, const std::string& formulati
   ParameterSet params;
   declare_formulation_parameters(formulation, params);
   scene.declare_parameters(params);
+  declare_particle_order(params);
   for (const auto& a : assignments) params.set_assignment(a);
   return params;
 }
@@ -59,12 +61,18 @@ std::string step_control_text(const StepControl& s) {
   return "";
 }
 
-std::string final_csv(const ConstStateView<D>& y, const SphModel<D>& model) {
+/// One row per particle in the order of the scene's numbering: row `id` is the particle the
+/// scene made as number id, whatever the internal order (ids[k] = id of internal particle k).
+std::string final_csv(const ConstStateView<D>& y, const SphModel<D>& model, const std::vector<long>& ids) {
   std::string out = "id,x,y,vx,vy,rho,p,m\n";
   out.reserve(static_cast<std::size_t>(y.particles()) * 150);
-  for (long i = 0; i < y.particles(); ++i)
-    out += fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", i, y.x(0, i), y.x(1, i),
+  std::vector<long> internal(ids.size());
+  for (std::size_t k = 0; k < ids.size(); ++k) internal[static_cast<std::size_t>(ids[k])] = static_cast<long>(k);
+  for (long id = 0; id < y.particles(); ++id) {
+    const long i = internal[static_cast<std::size_t>(id)];
+    out += fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", id, y.x(0, i), y.x(1, i),
                        y.v(0, i), y.v(1, i), y.rho[i], model.eos.pressure(y.rho[i]), model.mass[i]);
+  }
   return out;
 }
 
@@ -217,6 +225,7 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
   remove_stale_temporaries(o.output);
   remove_stale_temporaries(o.output / "vtk");
   apply_formulation_parameters(params, *setup.model);
+  const std::vector<long> ids = order_particles(setup, params);  // ids[k]: scene's number of particle k
   const long n = setup.model->particles();
   const double support = 2.0 * setup.model->h;
   SphSystem<D> system(setup.model, make_formulation<D>(o.formulation, o.kernel, *setup.model), std::move(search),
@@ -293,7 +302,7 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
         .add("message", result.message);
     if (!result.checkpoint.empty()) j.add("checkpoint", result.checkpoint.string());
     if (from) j.add("resumed_at", from->t);
-    if (failed_particle >= 0) j.add("failed_particle", failed_particle);
+    if (failed_particle >= 0) j.add("failed_particle", failed_particle);  // the scene's id
     if (std::isfinite(t_failed)) j.add("t_failed", t_failed);
     for (const auto& [k, v] : diag.summary()) j.add(k, v);
     j.add("step_control", step_control_text(step))
@@ -322,7 +331,7 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
     const ConstStateView<D> s(system.layout(), y.data());
     std::vector<double> row = {t};
     for (double v : diag.measure(t, s)) row.push_back(v);
-    vtk.write(t, s, *setup.model, setup.boundary);
+    vtk.write(t, s, *setup.model, setup.boundary, &ids);
     for (double v : system.formulation().counters()) row.push_back(v);
     const IntegratorStats st = integrator->stats();
     row.push_back(static_cast<double>(st.steps));
@@ -427,7 +436,10 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
   } catch (const UnstableError& e) {
     result.status = "unstable";
     result.message = e.what();
-    failed_particle = e.particle();
+    // Messages name the internal index; report the particle by its id, the number final.csv uses.
+    failed_particle = e.particle() >= 0 ? ids[static_cast<std::size_t>(e.particle())] : e.particle();
+    if (failed_particle != e.particle())
+      result.message += fmt::format(" (internal index {}; particle id {})", e.particle(), failed_particle);
     t_failed = integrator->time();
   } catch (const InputError&) {
     throw;
@@ -438,7 +450,7 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
   progress.finish();
   integration_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - integration_start).count();
   result.t_reached = t_good;
-  write_file_atomically(final_path, final_csv(ConstStateView<D>(system.layout(), last_good.data()), *setup.model));
+  write_file_atomically(final_path, final_csv(ConstStateView<D>(system.layout(), last_good.data()), *setup.model, ids));
   write_summary(result.status);
   return result;
 }

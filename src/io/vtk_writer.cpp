@@ -71,7 +71,7 @@ std::string base64_encode(const unsigned char* data, std::size_t size) {
 }
 
 std::string vtp_text(double t, const ConstStateView<2>& y, const SphModel<2>& model,
-                     const Eigen::Matrix<double, 2, Eigen::Dynamic>& boundary) {
+                     const Eigen::Matrix<double, 2, Eigen::Dynamic>& boundary, const std::vector<long>* ids) {
   const long nf = y.particles(), nb = boundary.cols(), n = nf + nb;
   const auto un = static_cast<std::size_t>(n);
   std::vector<double> points(3 * un, 0.0), velocity(3 * un, 0.0), density(un), pressure(un, 0.0);
@@ -85,7 +85,7 @@ std::string vtp_text(double t, const ConstStateView<2>& y, const SphModel<2>& mo
     velocity[3 * k + 1] = y.v(1, i);
     density[k] = y.rho[i];
     pressure[k] = model.eos.pressure(y.rho[i]);
-    id[k] = i;
+    id[k] = ids != nullptr ? (*ids)[k] : i;
   }
   for (long b = 0; b < nb; ++b) {
     const auto k = static_cast<std::size_t>(nf + b);
@@ -144,10 +144,10 @@ VtkWriter::VtkWriter(std::filesystem::path folder, bool enabled, std::vector<std
 }
 
 void VtkWriter::write(double t, const ConstStateView<2>& y, const SphModel<2>& model,
-                      const Eigen::Matrix<double, 2, Eigen::Dynamic>& boundary) {
+                      const Eigen::Matrix<double, 2, Eigen::Dynamic>& boundary, const std::vector<long>* ids) {
   if (!enabled_) return;
   const std::string relative = fmt::format("vtk/particles_{:06d}.vtp", written_.size());
-  write_file_atomically(folder_ / relative, vtp_text(t, y, model, boundary));
+  write_file_atomically(folder_ / relative, vtp_text(t, y, model, boundary, ids));
   written_.emplace_back(t, relative);
   write_collection();
 }

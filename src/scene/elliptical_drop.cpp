@@ -1,6 +1,7 @@
 #include "molsph/scene/elliptical_drop.hpp"
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -29,14 +30,15 @@ long ring_count(long rings, double ds, double radius) {
 
 /// The drop's measures: semi-axes from mass-weighted second moments (note 9; exact for an
 /// affine flow whatever the layout) and from the extreme particles (PySPH's measure), the
-/// exact solution, and the kinetic energy.
+/// exact solution, and the kinetic energy. The masses are read from the shared model, so a
+/// renumbering of the particles after the scene is built (scene/particle_order.hpp) reaches them.
 class DropDiagnostics final : public SceneDiagnostics {
  public:
-  DropDiagnostics(const SceneSetup& s, double A0)
-      : mass_(s.model->mass), exact_(A0), rho0_(s.model->eos.rho0) {
+  DropDiagnostics(const SceneSetup& s, double A0) : model_(s.model), exact_(A0), rho0_(s.model->eos.rho0) {
     const auto& x = s.x;
-    xx0_ = (x.row(0).array().square().matrix() * mass_)(0);
-    yy0_ = (x.row(1).array().square().matrix() * mass_)(0);
+    const Eigen::VectorXd& mass = model_->mass;
+    xx0_ = (x.row(0).array().square().matrix() * mass)(0);
+    yy0_ = (x.row(1).array().square().matrix() * mass)(0);
     xmax0_ = x.row(0).cwiseAbs().maxCoeff();
     ymax0_ = x.row(1).cwiseAbs().maxCoeff();
   }
@@ -46,11 +48,12 @@ class DropDiagnostics final : public SceneDiagnostics {
   }
 
   std::vector<double> measure(double t, const ConstStateView<kSceneDim>& y) override {
-    const double xx = (y.x.row(0).array().square().matrix() * mass_)(0);
-    const double yy = (y.x.row(1).array().square().matrix() * mass_)(0);
+    const Eigen::VectorXd& mass = model_->mass;
+    const double xx = (y.x.row(0).array().square().matrix() * mass)(0);
+    const double yy = (y.x.row(1).array().square().matrix() * mass)(0);
     const double a = std::sqrt(xx / xx0_), b = std::sqrt(yy / yy0_);
     const auto ex = exact_.at(t);
-    const double ke = 0.5 * (y.v.colwise().squaredNorm() * mass_)(0);
+    const double ke = 0.5 * (y.v.colwise().squaredNorm() * mass)(0);
     last_ = {a, b, a * b, ex.a, ex.b(), y.x.row(0).cwiseAbs().maxCoeff() / xmax0_,
              y.x.row(1).cwiseAbs().maxCoeff() / ymax0_, ke, std::abs(a - ex.a) / ex.a, std::abs(a * b - 1.0)};
     max_a_error_ = std::max(max_a_error_, last_[8]);
@@ -96,7 +99,7 @@ class DropDiagnostics final : public SceneDiagnostics {
   }
 
  private:
-  Eigen::VectorXd mass_;
+  std::shared_ptr<const SphModel<kSceneDim>> model_;
   EllipticalDropExact exact_;
   double rho0_;
   double xx0_ = 1, yy0_ = 1, xmax0_ = 1, ymax0_ = 1;

@@ -10,7 +10,8 @@
 //   density   Float64       (rho; rho0 for boundary particles, which carry no density)
 //   pressure  Float64       (the EOS pressure; 0 for boundary particles)
 //   kind      UInt8         0 = fluid, 1 = boundary
-//   id        Int64         index within its kind
+//   id        Int64         index within its kind; for fluid particles the index in the scene's
+//                           numbering (`ids`, when the particles were renumbered at set-up)
 // and the time as the field TimeValue. Arrays are base64-encoded binary (header UInt64), about
 // a third of the size of ASCII at full double precision. Every file is written atomically.
 #pragma once
@@ -27,9 +28,10 @@
 
 namespace molsph {
 
-/// The text of one .vtp file for the given fluid state and boundary particles (2-D).
+/// The text of one .vtp file for the given fluid state and boundary particles (2-D). `ids`
+/// (null: 0 .. n-1) gives each fluid particle's id, see scene/particle_order.hpp.
 std::string vtp_text(double t, const ConstStateView<2>& y, const SphModel<2>& model,
-                     const Eigen::Matrix<double, 2, Eigen::Dynamic>& boundary);
+                     const Eigen::Matrix<double, 2, Eigen::Dynamic>& boundary, const std::vector<long>* ids = nullptr);
 
 /// Base64 (RFC 4648, with padding) of a byte string; exposed for the tests.
 std::string base64_encode(const unsigned char* data, std::size_t size);
@@ -45,7 +47,7 @@ class VtkWriter {
 
   /// Writes the next .vtp and rewrites the .pvd collection.
   void write(double t, const ConstStateView<2>& y, const SphModel<2>& model,
-             const Eigen::Matrix<double, 2, Eigen::Dynamic>& boundary);
+             const Eigen::Matrix<double, 2, Eigen::Dynamic>& boundary, const std::vector<long>* ids = nullptr);
 
   [[nodiscard]] bool enabled() const { return enabled_; }
   /// (time, path relative to the folder) of every file written, for a checkpoint.
