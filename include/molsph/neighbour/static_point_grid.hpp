@@ -3,12 +3,20 @@
 // it so that a fluid particle scans only the 3^Dim cells around it - a few boundary particles
 // near a wall, none in the bulk - instead of every boundary particle. Queries are const,
 // allocation-free and safe to run concurrently (each OpenMP thread queries its own particles).
+//
+// Memory: the grid spans the bounding box of the walls (for the dam break, the whole tank: 16
+// cells a fluid particle at the default geometry), but boundary points lie on lines, so almost
+// every cell is empty. Cells are therefore stored as an occupancy bitmap (1 bit a cell) with a
+// prefix count per 64-bit word (4 bytes per 64 cells), and cell starts only for occupied cells:
+// 0.19 bytes a cell instead of 8.
 #pragma once
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -53,27 +61,42 @@ class StaticPointGrid {
       cells_[d] = static_cast<long>(std::floor((hi[d] - origin_[d]) / side_)) + 1;
       total *= cells_[d];
     }
-    // Counting sort of the points by cell: start_[c] .. start_[c+1] index order_.
+    // Occupancy bitmap and its prefix counts: occupied cell c is the rank(c)-th occupied cell.
     std::vector<long> cell_of(static_cast<std::size_t>(n));
-    start_.assign(static_cast<std::size_t>(total) + 1, 0);
+    occupied_.assign(static_cast<std::size_t>(total / 64) + 1, 0);
     for (long k = 0; k < n; ++k) {
       std::array<long, Dim> c{};
       for (int d = 0; d < Dim; ++d)
         c[d] = std::clamp(static_cast<long>(std::floor((points_(d, k) - origin_[d]) / side_)), 0L, cells_[d] - 1);
-      cell_of[static_cast<std::size_t>(k)] = linear(c);
-      ++start_[static_cast<std::size_t>(cell_of[static_cast<std::size_t>(k)]) + 1];
+      const long cell = linear(c);
+      cell_of[static_cast<std::size_t>(k)] = cell;
+      occupied_[static_cast<std::size_t>(cell / 64)] |= std::uint64_t{1} << (cell % 64);
     }
-    for (long c = 0; c < total; ++c) start_[static_cast<std::size_t>(c) + 1] += start_[static_cast<std::size_t>(c)];
+    rank_.resize(occupied_.size());
+    std::uint32_t before = 0;
+    for (std::size_t w = 0; w < occupied_.size(); ++w) {
+      rank_[w] = before;
+      before += static_cast<std::uint32_t>(std::popcount(occupied_[w]));
+    }
+    // Counting sort of the points by occupied cell: start_[r] .. start_[r+1] index order_.
+    start_.assign(static_cast<std::size_t>(before) + 1, 0);
+    for (long k = 0; k < n; ++k) ++start_[static_cast<std::size_t>(rank(cell_of[static_cast<std::size_t>(k)])) + 1];
+    for (std::size_t r = 0; r < before; ++r) start_[r + 1] += start_[r];
     std::vector<long> fill(start_.begin(), start_.end() - 1);
     order_.resize(static_cast<std::size_t>(n));
     for (long k = 0; k < n; ++k)
-      order_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of[static_cast<std::size_t>(k)])]++)] =
+      order_[static_cast<std::size_t>(fill[static_cast<std::size_t>(rank(cell_of[static_cast<std::size_t>(k)]))]++)] =
           static_cast<ParticleIndex>(k);
   }
 
   [[nodiscard]] long size() const { return points_.cols(); }
   [[nodiscard]] double radius() const { return radius_; }
   [[nodiscard]] const Points& points() const { return points_; }
+  /// Bytes held by the grid's index (bitmap, prefix counts, cell starts, point order).
+  [[nodiscard]] std::size_t index_bytes() const {
+    return occupied_.capacity() * sizeof(std::uint64_t) + rank_.capacity() * sizeof(std::uint32_t) +
+           start_.capacity() * sizeof(long) + order_.capacity() * sizeof(ParticleIndex);
+  }
 
   /// How many points a query at x examines (those in its 3^Dim cells): the cost of the search,
   /// which the tests compare with size().
@@ -114,8 +137,11 @@ class StaticPointGrid {
     }
     while (true) {
       const long cell = linear(k);
-      for (long s = start_[static_cast<std::size_t>(cell)]; s < start_[static_cast<std::size_t>(cell) + 1]; ++s)
-        g(static_cast<long>(order_[static_cast<std::size_t>(s)]));
+      const std::uint64_t word = occupied_[static_cast<std::size_t>(cell / 64)];
+      if ((word >> (cell % 64)) & 1U) {
+        const std::size_t r = rank(cell);
+        for (long s = start_[r]; s < start_[r + 1]; ++s) g(static_cast<long>(order_[static_cast<std::size_t>(s)]));
+      }
       int d = 0;
       for (; d < Dim; ++d) {
         if (++k[d] <= hi[d]) break;
@@ -123,6 +149,13 @@ class StaticPointGrid {
       }
       if (d == Dim) break;
     }
+  }
+
+  /// Index of occupied cell `cell` among the occupied cells (cell must be occupied).
+  [[nodiscard]] std::size_t rank(long cell) const {
+    const auto w = static_cast<std::size_t>(cell / 64);
+    const std::uint64_t below = occupied_[w] & ((std::uint64_t{1} << (cell % 64)) - 1);
+    return rank_[w] + static_cast<std::size_t>(std::popcount(below));
   }
 
   [[nodiscard]] long linear(const std::array<long, Dim>& c) const {
@@ -136,7 +169,9 @@ class StaticPointGrid {
   double side_ = 1.0;
   std::array<double, Dim> origin_{};
   std::array<long, Dim> cells_{};
-  std::vector<long> start_;
+  std::vector<std::uint64_t> occupied_;  // bit c % 64 of word c / 64: cell c holds a point
+  std::vector<std::uint32_t> rank_;      // occupied cells before word w
+  std::vector<long> start_;              // per occupied cell, into order_; size occupied + 1
   std::vector<ParticleIndex> order_;
 };
 
