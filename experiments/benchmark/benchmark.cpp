@@ -1,18 +1,40 @@
-// Right-hand-side benchmark: for each formulation and particle count of the elliptical drop,
-// the cost of one evaluation split into neighbour search and pair loops, pair interactions per
-// second, and the amortised cost with the Verlet list as a run uses it. Prints a table and
-// writes CSV (one row per case, with provenance). Times are medians of repeated batches; the
-// machine is noisy, so compare ratios from one run, never absolute times across runs.
+// Performance benchmark (issue 6, "Speed"): for the drop and the dam break, every formulation and
+// both neighbour searches,
 //
-//   molsph_benchmark [--sizes 1308,5000,20000] [--formulations standard,...] [--threads N]
-//                    [--search cell-list|nanoflann] [--seconds S] [--csv FILE]
+//   rhs      the cost of one right-hand side split into neighbour search and pair loops, pair
+//            interactions per second, and the cost of a step inside a run (modified Euler, CFL
+//            0.3, Verlet skin 0.1 of 2h, everything counted: list rebuilds, CFL rule, state
+//            checks, vector updates); particle-steps per second
+//   threads  parallel efficiency on 2 threads, T1 / (2 T2), of the pair loops and of a run step
+//   scaling  time per step in a run against N (1e3 .. 1e6), with the fitted log-log slope
+//   order    the effect of the particle numbering (scene/particle_order.hpp): input order,
+//            cell-grid, Morton, Hilbert, and a random shuffle as the worst case
+//   memory   bytes per particle: peak resident set (VmHWM of /proc/self/status) of a child
+//            process that builds the system and integrator and takes 3 steps, at two sizes; the
+//            difference over the difference in N (fixed costs cancel)
+//
+// Prints tables and writes one CSV per section into --out DIR, each row with provenance. Times
+// are medians of repeated batches (rhs, order) or means over a number of steps (runs). The
+// machine is usually shared: compare ratios from one run, never absolute times across runs; the
+// load average at the start and end is printed and written.
+//
+//   molsph_benchmark [--quick] [--out DIR] [--sections rhs,threads,scaling,order,memory]
+//                    [--sizes 1000,10000,...] [--order-sizes 10000,...] [--seconds S]
+//   molsph_benchmark --memory-probe SCENE FORMULATION N      (internal: prints VmHWM in kB)
 #include <algorithm>
 #include <chrono>
+#include <ctime>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <numeric>
+#include <random>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <unistd.h>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -22,12 +44,14 @@
 #endif
 
 #include "molsph/core/sph_system.hpp"
+#include "molsph/core/sundials_handles.hpp"
 #include "molsph/formulation/registry.hpp"
 #include "molsph/integrator/registry.hpp"
-#include "molsph/core/sundials_handles.hpp"
 #include "molsph/io/parameters.hpp"
 #include "molsph/neighbour/registry.hpp"
+#include "molsph/scene/dam_break.hpp"
 #include "molsph/scene/elliptical_drop.hpp"
+#include "molsph/scene/particle_order.hpp"
 
 using namespace molsph;
 using Clock = std::chrono::steady_clock;
@@ -46,47 +70,257 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
-/// Median seconds per call of f over batches lasting about `seconds` in total.
-template <class F>
-double time_per_call(F&& f, double seconds) {
-  f();  // warm-up (first-touch allocations, caches)
-  std::vector<double> samples;
-  const auto start = Clock::now();
-  while (samples.size() < 5 || std::chrono::duration<double>(Clock::now() - start).count() < seconds) {
-    const auto t0 = Clock::now();
-    f();
-    samples.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
-    if (samples.size() > 2000) break;
-  }
-  std::nth_element(samples.begin(), samples.begin() + static_cast<long>(samples.size() / 2), samples.end());
-  return samples[samples.size() / 2];
+void set_threads(int threads) {
+#ifdef MOLSPH_HAVE_OPENMP
+  omp_set_num_threads(threads);
+#else
+  (void)threads;
+#endif
 }
 
-struct Case {
-  SceneSetup setup;
-  std::vector<double> y;
+std::string load_average() {
+  std::ifstream f("/proc/loadavg");
+  std::string a, b, c;
+  f >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
+long vm_hwm_kb() {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
+}
+
+/// CPU seconds of this process (all its threads).
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+/// Wall and CPU seconds. On a shared machine the wall time includes the time other jobs held
+/// the core; the CPU time of a 1-thread measurement does not, so "per core" rates use it.
+struct Timing {
+  double wall = 0, cpu = 0;
 };
 
-Case make_case(long particles, const std::string& formulation) {
-  EllipticalDrop scene;
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+/// Medians (wall and CPU, separately) per call of f over batches lasting about `seconds` in
+/// total, at least 3 calls.
+template <class F>
+Timing time_per_call(F&& f, double seconds) {
+  f();  // warm-up (first-touch allocations, caches)
+  std::vector<double> wall, cpu;
+  const auto start = Clock::now();
+  while (wall.size() < 3 || std::chrono::duration<double>(Clock::now() - start).count() < seconds) {
+    const auto t0 = Clock::now();
+    const double c0 = cpu_seconds();
+    f();
+    cpu.push_back(cpu_seconds() - c0);
+    wall.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    if (wall.size() > 2000) break;
+  }
+  return {median(wall), median(cpu)};
+}
+
+/// "input", "cells", "morton", "hilbert", or "shuffled" (a fixed-seed random permutation).
+void reorder(SceneSetup& s, const std::string& order) {
+  if (order == "input") return;
+  std::vector<long> perm;
+  if (order == "shuffled") {
+    perm.resize(static_cast<std::size_t>(s.x.cols()));
+    std::iota(perm.begin(), perm.end(), 0L);
+    std::mt19937_64 rng(12345);
+    std::shuffle(perm.begin(), perm.end(), rng);
+  } else {
+    perm = locality_permutation(s.x, s.model->h, parse_particle_order(order));
+  }
+  permute_particles(s, perm);
+}
+
+/// The scene at about `particles` fluid particles: the drop's ring layout, or the dam break's
+/// 1 m x 2 m column at dx = 1 / round(sqrt(N / 2)) (2 m^2 fluid particles for m columns).
+SceneSetup make_setup(const std::string& scene_name, long particles, const std::string& formulation,
+                      const std::string& order) {
   ParameterSet p;
   declare_formulation_parameters(formulation, p);
-  scene.declare_parameters(p);
-  p.set("particles", std::to_string(particles));
-  Case c{scene.build(p), {}};
-  apply_formulation_parameters(p, *c.setup.model);
+  SceneSetup s;
+  if (scene_name == "drop") {
+    EllipticalDrop scene;
+    scene.declare_parameters(p);
+    p.set("particles", std::to_string(particles));
+    s = scene.build(p);
+  } else {
+    DamBreakScene scene(false);
+    scene.declare_parameters(p);
+    const long m = std::max(2L, std::lround(std::sqrt(0.5 * static_cast<double>(particles))));
+    p.set("dx", fmt::format("{:.17g}", 1.0 / static_cast<double>(m)));
+    s = scene.build(p);
+  }
+  apply_formulation_parameters(p, *s.model);
+  reorder(s, order);
+  return s;
+}
+
+std::unique_ptr<SphSystem<2>> make_system(SceneSetup& s, const std::string& formulation, const std::string& search,
+                                          double skin_fraction) {
+  const double support = 2.0 * s.model->h;
+  auto sys = std::make_unique<SphSystem<2>>(s.model, make_formulation<2>(formulation, "cubic-spline", *s.model),
+                                            make_neighbour_search<2>(search), support, skin_fraction * support);
+  for (auto& f : s.forces) sys->add_body_force(std::move(f));
+  s.forces.clear();
+  return sys;
+}
+
+void load_state(const SceneSetup& s, const SphSystem<2>& sys, double* y) {
+  StateView<2> v(sys.layout(), y);
+  v.v = s.v;
+  v.x = s.x;
+  v.rho = s.rho;
+}
+
+/// One evaluation's parts with a fresh search (skin 0).
+struct RhsCost {
+  long particles = 0, pairs = 0;  // pairs i != j within the support
+  Timing search, loops, rhs;
+};
+
+RhsCost measure_rhs(SceneSetup& s, const std::string& formulation, const std::string& search, double seconds,
+                    bool parts = true) {
+  auto sys = make_system(s, formulation, search, 0.0);
+  std::vector<double> y(static_cast<std::size_t>(sys->size())), f(y.size());
+  load_state(s, *sys, y.data());
+  const ConstStateView<2> yv(sys->layout(), y.data());
+  StateView<2> dydt(sys->layout(), f.data());
+  NeighbourList list;
+  auto finder = make_neighbour_search<2>(search);
+  const double support = 2.0 * s.model->h;
+  finder->build(yv.x, support, list);
+  RhsCost c;
+  c.particles = yv.particles();
+  c.pairs = list.pairs() - c.particles;
+  if (parts) {
+    c.search = time_per_call([&] { finder->build(yv.x, support, list); }, seconds / 3);
+    c.loops = time_per_call([&] { sys->formulation().evaluate(yv, list, dydt); }, seconds / 3);
+  }
+  c.rhs = time_per_call([&] { sys->rhs(0.0, y.data(), f.data()); }, parts ? seconds / 3 : seconds);
   return c;
+}
+
+/// A run as the driver makes it (modified Euler, CFL 0.3, skin 0.1 of 2h, body forces): the
+/// mean wall time of `steps` steps after one warm-up step, with the evaluations and list builds
+/// of those steps.
+struct RunCost {
+  long particles = 0, pairs = 0, steps = 0;
+  double step_seconds = 0, step_cpu = 0, rhs_per_step = 0, builds_per_step = 0;
+};
+
+struct StopRun {};
+
+RunCost measure_run(SceneSetup& s, const std::string& formulation, const std::string& search, long steps,
+                    bool count_pairs = true) {
+  auto sys = make_system(s, formulation, search, 0.1);
+  SundialsContext ctx;
+  SerialVector y(sys->size(), ctx);
+  load_state(s, *sys, y.data());
+  auto integrator = make_integrator("modified-euler");
+  StepControl control;
+  control.min_dt = 1e-12;
+  integrator->initialize(*sys, 0.0, y, control);
+  Clock::time_point t1;
+  double c1 = 0;
+  long evals1 = 0, builds1 = 0;
+  integrator->set_step_observer([&](double, const IntegratorStats& st) {
+    if (st.steps == 1) {
+      t1 = Clock::now();
+      c1 = cpu_seconds();
+      evals1 = sys->rhs_evaluations();
+      builds1 = sys->neighbour_lists().builds();
+    }
+    if (st.steps >= steps + 1) throw StopRun{};
+  });
+  try {
+    integrator->advance_to(1.0e3);  // far beyond the steps taken: no step is clipped
+  } catch (const StopRun&) {
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - t1).count();
+  const double cpu = cpu_seconds() - c1;
+  RunCost r;
+  r.particles = sys->layout().particles;
+  if (count_pairs) {  // pairs within the support (not the list's support + skin) at the end state
+    NeighbourList list;
+    make_neighbour_search<2>("cell-list")->build(ConstStateView<2>(sys->layout(), y.data()).x, 2.0 * s.model->h, list);
+    r.pairs = list.pairs() - r.particles;
+  }
+  if (std::getenv("MOLSPH_BENCH_MEMORY_DETAIL") != nullptr)
+    fmt::print(stderr, "list indices capacity {} for {} particles ({} pairs + self), VmHWM {} kB\n",
+               sys->neighbour_lists().list().indices.capacity(), r.particles, sys->neighbour_lists().list().pairs(),
+               vm_hwm_kb());
+  r.steps = steps;
+  r.step_seconds = wall / static_cast<double>(steps);
+  r.step_cpu = cpu / static_cast<double>(steps);
+  r.rhs_per_step = static_cast<double>(sys->rhs_evaluations() - evals1) / static_cast<double>(steps);
+  r.builds_per_step = static_cast<double>(sys->neighbour_lists().builds() - builds1) / static_cast<double>(steps);
+  return r;
+}
+
+/// Steps timed at N particles: enough to amortise list rebuilds at small N, few at 1e6. The
+/// drop rebuilds its Verlet list every 6-7 steps (0.15-0.175 builds a step at CFL 0.3, skin 0.1
+/// of 2h, at every N), so 7 steps after the warm-up step include one rebuild; fewer would time
+/// steps without any search.
+long steps_for(long n, bool quick) {
+  const double budget = quick ? 2.0e5 : 2.0e6;  // particle-steps per case
+  return std::clamp(std::lround(budget / static_cast<double>(n)), 7L, quick ? 20L : 40L);
+}
+
+/// Least-squares slope of log(y) against log(x).
+double loglog_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  const auto n = static_cast<double>(x.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const double lx = std::log(x[k]), ly = std::log(y[k]);
+    sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+int memory_probe(const std::string& scene, const std::string& formulation, long n) {
+  SceneSetup s = make_setup(scene, n, formulation, "input");
+  if (std::getenv("MOLSPH_BENCH_MEMORY_DETAIL") != nullptr) fmt::print(stderr, "after set-up VmHWM {} kB\n", vm_hwm_kb());
+  const RunCost r = measure_run(s, formulation, "cell-list", 3, false);
+  fmt::print("{} {}\n", vm_hwm_kb(), r.particles);
+  return 0;
+}
+
+struct Provenance {
+  std::string commit = MOLSPH_GIT_COMMIT;
+  unsigned cores = std::thread::hardware_concurrency();
+  std::string load_start;
+  [[nodiscard]] std::string columns() const { return "git_commit,cores,load_at_start"; }
+  [[nodiscard]] std::string values() const { return fmt::format("{},{},{}", commit, cores, load_start); }
+};
+
+void write_csv(const std::string& dir, const std::string& name, const std::string& text) {
+  if (dir.empty()) return;
+  std::ofstream(dir + "/" + name) << text;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> sizes = {"1308", "5000", "20000"};
-  std::vector<std::string> names;
-  for (const auto& f : formulations()) names.push_back(f.name);
-  std::string search_name = "cell-list", csv_path;
-  int threads = 1;
-  double seconds = 1.0;
+  if (argc == 5 && std::string(argv[1]) == "--memory-probe") return memory_probe(argv[2], argv[3], std::stol(argv[4]));
+
+  bool quick = false;
+  std::string out_dir;
+  std::vector<std::string> sections = {"rhs", "threads", "scaling", "order", "memory"};
+  std::vector<std::string> sizes_arg, order_sizes_arg;
+  double seconds = 0.0;
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
     auto value = [&]() -> std::string {
@@ -96,117 +330,223 @@ int main(int argc, char** argv) {
       }
       return argv[++k];
     };
-    if (a == "--sizes") sizes = split(value());
-    else if (a == "--formulations") names = split(value());
-    else if (a == "--threads") threads = std::stoi(value());
-    else if (a == "--search") search_name = value();
+    if (a == "--quick") quick = true;
+    else if (a == "--out") out_dir = value();
+    else if (a == "--sections") sections = split(value());
+    else if (a == "--sizes") sizes_arg = split(value());
+    else if (a == "--order-sizes") order_sizes_arg = split(value());
     else if (a == "--seconds") seconds = std::stod(value());
-    else if (a == "--csv") csv_path = value();
     else {
       fmt::print(stderr, "molsph_benchmark: unknown option '{}'\n", a);
       return 2;
     }
   }
+  auto wants = [&](const char* s) { return std::find(sections.begin(), sections.end(), s) != sections.end(); };
+  if (seconds <= 0.0) seconds = quick ? 0.3 : 1.0;
+  std::vector<long> scaling_sizes = quick ? std::vector<long>{1000, 4000, 16000}
+                                          : std::vector<long>{1000, 10000, 100000, 1000000};
+  if (!sizes_arg.empty()) {
+    scaling_sizes.clear();
+    for (const auto& s : sizes_arg) scaling_sizes.push_back(std::stol(s));
+  }
+  const long rhs_size = quick ? 5000 : 20000;
+  const long thread_size = quick ? 10000 : 100000;
+  std::vector<long> order_sizes = quick ? std::vector<long>{10000} : std::vector<long>{10000, 100000, 1000000};
+  if (!order_sizes_arg.empty()) {
+    order_sizes.clear();
+    for (const auto& s : order_sizes_arg) order_sizes.push_back(std::stol(s));
+  }
+  const std::vector<std::string> scenes = {"drop", "dam-break"};
+  const std::vector<std::string> searches = {"cell-list", "nanoflann"};
+  std::vector<std::string> forms;
+  for (const auto& f : formulations()) forms.push_back(f.name);
+
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // line by line into run.sh's log, also through a pipe
+  Provenance prov;
+  prov.load_start = load_average();
+  fmt::print("molsph {} ({}), hardware threads {}, load average at start {}{}\n", MOLSPH_VERSION, MOLSPH_GIT_COMMIT,
+             prov.cores, prov.load_start, quick ? ", quick mode" : "");
+  set_threads(1);
+
+  if (wants("rhs")) {
+    fmt::print("\n== one right-hand side (fresh search) and a step in a run, 1 thread, N ~ {}; CPU times ==\n",
+               rhs_size);
+    fmt::print("{:<10} {:<19} {:<10} {:>7} {:>7} {:>9} {:>9} {:>9} {:>10} {:>10} {:>9} {:>9} {:>7} {:>10} {:>10}\n",
+               "scene", "formulation", "search", "N", "pairs/N", "search ms", "loops ms", "rhs ms", "pairs/s rhs",
+               "pairs/s lp", "step ms", "wall ms", "bld/st", "pairs/s run", "p-steps/s");
+    std::string csv = "scene,formulation,search,particles,pairs_per_particle,search_ms,loops_ms,rhs_fresh_ms,"
+                      "search_ms_wall,loops_ms_wall,rhs_fresh_ms_wall,pairs_per_second_fresh,pairs_per_second_loops,"
+                      "search_share_fresh,step_ms,step_ms_wall,rhs_per_step,builds_per_step,pairs_per_second_run,"
+                      "particle_steps_per_second," + prov.columns() + "\n";
+    for (const auto& scene : scenes)
+      for (const auto& form : forms)
+        for (const auto& search : searches) {
+          SceneSetup s1 = make_setup(scene, rhs_size, form, "input");
+          const RhsCost c = measure_rhs(s1, form, search, seconds);
+          SceneSetup s2 = make_setup(scene, rhs_size, form, "input");
+          const RunCost r = measure_run(s2, form, search, steps_for(rhs_size, quick));
+          const double pp = static_cast<double>(c.pairs);
+          const double pairs_run = pp * r.rhs_per_step / r.step_cpu;
+          const double psteps = static_cast<double>(r.particles) / r.step_cpu;
+          fmt::print("{:<10} {:<19} {:<10} {:>7} {:>7.1f} {:>9.3f} {:>9.3f} {:>9.3f} {:>10.3e} {:>10.3e} {:>9.3f} {:>9.3f} "
+                     "{:>7.3f} {:>10.3e} {:>10.3e}\n",
+                     scene, form, search, c.particles, pp / static_cast<double>(c.particles), 1e3 * c.search.cpu,
+                     1e3 * c.loops.cpu, 1e3 * c.rhs.cpu, pp / c.rhs.cpu, pp / c.loops.cpu, 1e3 * r.step_cpu,
+                     1e3 * r.step_seconds, r.builds_per_step, pairs_run, psteps);
+          csv += fmt::format("{},{},{},{},{:.3f},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.4f},{:.6g},"
+                             "{:.6g},{:.4f},{:.4f},{:.6g},{:.6g},{}\n",
+                             scene, form, search, c.particles, pp / static_cast<double>(c.particles),
+                             1e3 * c.search.cpu, 1e3 * c.loops.cpu, 1e3 * c.rhs.cpu, 1e3 * c.search.wall,
+                             1e3 * c.loops.wall, 1e3 * c.rhs.wall, pp / c.rhs.cpu, pp / c.loops.cpu,
+                             c.search.cpu / (c.search.cpu + c.loops.cpu), 1e3 * r.step_cpu, 1e3 * r.step_seconds,
+                             r.rhs_per_step, r.builds_per_step, pairs_run, psteps, prov.values());
+        }
+    write_csv(out_dir, "rhs.csv", csv);
+  }
+
+  if (wants("threads")) {
 #ifdef MOLSPH_HAVE_OPENMP
-  omp_set_num_threads(threads);
-#endif
-
-  std::string csv =
-      "formulation,particles,threads,search,pairs_per_particle,search_ms,pairs_ms,rhs_fresh_ms,"
-      "rhs_per_second_fresh,pairs_per_second_fresh,pairs_per_second_loops,search_share_fresh,"
-      "run_rhs_per_second,run_pairs_per_second,run_builds_per_rhs,git_commit,cores\n";
-  fmt::print("molsph {} ({}), {} thread(s), search {}, hardware threads {}\n", MOLSPH_VERSION, MOLSPH_GIT_COMMIT,
-             threads, search_name, std::thread::hardware_concurrency());
-  fmt::print("{:<20} {:>8} {:>8} {:>10} {:>10} {:>10} {:>12} {:>14} {:>14} {:>8} {:>14} {:>8}\n", "formulation", "N",
-             "pairs/N", "search ms", "loops ms", "rhs ms", "rhs/s", "pairs/s fresh", "pairs/s loops", "search%",
-             "pairs/s in run", "builds");
-  // rhs seconds (fresh search, and amortised in a run) per (formulation, particles), for the
-  // cost ratios against standard SPH printed at the end
-  struct Cost {
-    std::string formulation;
-    long particles;
-    double rhs_fresh, rhs_run;
-  };
-  std::vector<Cost> costs;
-  for (const auto& name : names) {
-    for (const auto& size : sizes) {
-      Case c = make_case(std::stol(size), name);
-      const auto& model = *c.setup.model;
-      const long n = model.particles();
-      const double support = 2.0 * model.h;
-      // skin 0: every evaluation searches afresh, so the RHS cost = search + loops.
-      SphSystem<2> sys(c.setup.model, make_formulation<2>(name, "cubic-spline", model),
-                       make_neighbour_search<2>(search_name), support, 0.0);
-      c.y.assign(static_cast<std::size_t>(sys.size()), 0.0);
-      StateView<2> s(sys.layout(), c.y.data());
-      s.v = c.setup.v;
-      s.x = c.setup.x;
-      s.rho = c.setup.rho;
-      std::vector<double> f(c.y.size());
-
-      NeighbourList list;
-      auto search = make_neighbour_search<2>(search_name);
-      const ConstStateView<2> y(sys.layout(), c.y.data());
-      search->build(y.x, support, list);
-      const long pairs = list.pairs() - n;  // interactions: pairs i != j within the support
-      const double t_search = time_per_call([&] { search->build(y.x, support, list); }, seconds / 3);
-      StateView<2> dydt(sys.layout(), f.data());
-      const double t_loops = time_per_call([&] { sys.formulation().evaluate(y, list, dydt); }, seconds / 3);
-      const double t_rhs = time_per_call([&] { sys.rhs(0.0, c.y.data(), f.data()); }, seconds / 3);
-
-      // In a run: the paper's integrator under the default CFL rule with the default Verlet skin
-      // (0.1 of the support), 2e-4 s of the drop; everything counted (search amortised over
-      // its reuse, integrator vector updates, state checks).
-      double run_rhs_per_second = 0.0, builds_per_rhs = 0.0;
-      {
-        SphSystem<2> run_sys(c.setup.model, make_formulation<2>(name, "cubic-spline", model),
-                             make_neighbour_search<2>(search_name), support, 0.1 * support);
-        SundialsContext ctx;
-        SerialVector yv(run_sys.size(), ctx);
-        std::copy(c.y.begin(), c.y.end(), yv.data());
-        auto integrator = make_integrator("modified-euler");
-        StepControl control;
-        control.min_dt = 1e-12;
-        integrator->initialize(run_sys, 0.0, yv, control);
-        const auto t0 = Clock::now();
-        integrator->advance_to(2e-4);
-        const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-        const auto evals = static_cast<double>(run_sys.rhs_evaluations() - 1);
-        run_rhs_per_second = evals / wall;
-        builds_per_rhs = static_cast<double>(run_sys.neighbour_lists().builds()) / (evals + 1.0);
+    fmt::print("\n== parallel efficiency T1 / (2 T2) in wall time, cell list, N ~ {} ==\n", thread_size);
+    fmt::print("{:<10} {:<19} {:>8} {:>11} {:>11} {:>8} {:>11} {:>11} {:>8}\n", "scene", "formulation", "N",
+               "loops 1t ms", "loops 2t ms", "eff", "step 1t ms", "step 2t ms", "eff");
+    std::string csv = "scene,formulation,particles,loops_ms_1,loops_ms_2,efficiency_loops,step_ms_1,step_ms_2,"
+                      "efficiency_step,loops_cpu_ms_1,loops_cpu_ms_2,step_cpu_ms_1,step_cpu_ms_2," +
+                      prov.columns() + "\n";
+    for (const auto& scene : scenes)
+      for (const auto& form : forms) {
+        Timing loops[2], step[2];
+        long n = 0;
+        // Interleaved 1, 2, 1, 2 threads, best of two each, so that a burst of load from other
+        // jobs does not fall on one thread count only.
+        for (int rep = 0; rep < 2; ++rep)
+          for (int t = 1; t <= 2; ++t) {
+            set_threads(t);
+            SceneSetup s1 = make_setup(scene, thread_size, form, "input");
+            const RhsCost c = measure_rhs(s1, form, "cell-list", seconds);
+            SceneSetup s2 = make_setup(scene, thread_size, form, "input");
+            const RunCost r = measure_run(s2, form, "cell-list", steps_for(thread_size, quick));
+            n = c.particles;
+            auto& l = loops[t - 1];
+            auto& st = step[t - 1];
+            if (rep == 0 || c.loops.wall < l.wall) l = c.loops;
+            if (rep == 0 || r.step_seconds < st.wall) st = {r.step_seconds, r.step_cpu};
+          }
+        set_threads(1);
+        fmt::print("{:<10} {:<19} {:>8} {:>11.3f} {:>11.3f} {:>7.1f}% {:>11.3f} {:>11.3f} {:>7.1f}%\n", scene, form, n,
+                   1e3 * loops[0].wall, 1e3 * loops[1].wall, 100 * loops[0].wall / (2 * loops[1].wall),
+                   1e3 * step[0].wall, 1e3 * step[1].wall, 100 * step[0].wall / (2 * step[1].wall));
+        csv += fmt::format("{},{},{},{:.6g},{:.6g},{:.4f},{:.6g},{:.6g},{:.4f},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", scene,
+                           form, n, 1e3 * loops[0].wall, 1e3 * loops[1].wall, loops[0].wall / (2 * loops[1].wall),
+                           1e3 * step[0].wall, 1e3 * step[1].wall, step[0].wall / (2 * step[1].wall),
+                           1e3 * loops[0].cpu, 1e3 * loops[1].cpu, 1e3 * step[0].cpu, 1e3 * step[1].cpu,
+                           prov.values());
       }
-      const double pairs_run = static_cast<double>(pairs) * run_rhs_per_second;
+    write_csv(out_dir, "threads.csv", csv);
+#else
+    fmt::print("\n(threads: built without OpenMP, skipped)\n");
+#endif
+  }
 
-      const double pairs_fresh = static_cast<double>(pairs) / t_rhs;
-      const double pairs_loops = static_cast<double>(pairs) / t_loops;
-      const double share = t_search / (t_search + t_loops);
-      costs.push_back({name, n, t_rhs, 1.0 / run_rhs_per_second});
-      fmt::print("{:<20} {:>8} {:>8.1f} {:>10.3f} {:>10.3f} {:>10.3f} {:>12.0f} {:>14.3e} {:>14.3e} {:>7.1f}% {:>14.3e} {:>8.3f}\n",
-                 name, n, static_cast<double>(pairs) / static_cast<double>(n), 1e3 * t_search, 1e3 * t_loops,
-                 1e3 * t_rhs, 1.0 / t_rhs, pairs_fresh, pairs_loops, 100.0 * share, pairs_run, builds_per_rhs);
-      csv += fmt::format("{},{},{},{},{:.3f},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.4f},{:.6g},{:.6g},{:.4f},{},{}\n",
-                         name, n, threads, search_name, static_cast<double>(pairs) / static_cast<double>(n),
-                         1e3 * t_search, 1e3 * t_loops, 1e3 * t_rhs, 1.0 / t_rhs, pairs_fresh, pairs_loops, share,
-                         run_rhs_per_second, pairs_run, builds_per_rhs, MOLSPH_GIT_COMMIT,
-                         std::thread::hardware_concurrency());
-    }
+  if (wants("scaling")) {
+    fmt::print("\n== time per step in a run against N, 1 thread (CPU ms; wall ms beside it) ==\n");
+    fmt::print("{:<10} {:<19} {:<10} {:>8} {:>6} {:>10} {:>10} {:>7} {:>10} {:>10}\n", "scene", "formulation",
+               "search", "N", "steps", "step ms", "wall ms", "bld/st", "pairs/s", "p-steps/s");
+    std::string csv = "scene,formulation,search,particles,steps,step_ms,step_ms_wall,rhs_per_step,builds_per_step,"
+                      "pairs_per_particle,pairs_per_second_run,particle_steps_per_second," + prov.columns() + "\n";
+    std::string slopes = "scene,formulation,search,n_min,n_max,slope,slope_wall," + prov.columns() + "\n";
+    std::vector<std::string> slope_lines;
+    for (const auto& scene : scenes)
+      for (const auto& search : searches)
+        for (const auto& form : forms) {
+          std::vector<double> ns, ts, ws;
+          for (long size : scaling_sizes) {
+            SceneSetup s = make_setup(scene, size, form, "input");
+            const RunCost r = measure_run(s, form, search, steps_for(size, quick));
+            const double pp = static_cast<double>(r.pairs);
+            fmt::print("{:<10} {:<19} {:<10} {:>8} {:>6} {:>10.3f} {:>10.3f} {:>7.3f} {:>10.3e} {:>10.3e}\n", scene,
+                       form, search, r.particles, r.steps, 1e3 * r.step_cpu, 1e3 * r.step_seconds, r.builds_per_step,
+                       pp * r.rhs_per_step / r.step_cpu, static_cast<double>(r.particles) / r.step_cpu);
+            csv += fmt::format("{},{},{},{},{},{:.6g},{:.6g},{:.4f},{:.4f},{:.3f},{:.6g},{:.6g},{}\n", scene, form,
+                               search, r.particles, r.steps, 1e3 * r.step_cpu, 1e3 * r.step_seconds, r.rhs_per_step,
+                               r.builds_per_step, pp / static_cast<double>(r.particles),
+                               pp * r.rhs_per_step / r.step_cpu, static_cast<double>(r.particles) / r.step_cpu,
+                               prov.values());
+            ns.push_back(static_cast<double>(r.particles));
+            ts.push_back(r.step_cpu);
+            ws.push_back(r.step_seconds);
+          }
+          if (ns.size() >= 2) {
+            const double slope = loglog_slope(ns, ts), slope_wall = loglog_slope(ns, ws);
+            slope_lines.push_back(fmt::format("{:<10} {:<19} {:<10} {:>8.0f} .. {:<8.0f} slope {:.3f} (wall {:.3f})",
+                                              scene, form, search, ns.front(), ns.back(), slope, slope_wall));
+            slopes += fmt::format("{},{},{},{:.0f},{:.0f},{:.4f},{:.4f},{}\n", scene, form, search, ns.front(),
+                                  ns.back(), slope, slope_wall, prov.values());
+          }
+        }
+    fmt::print("\nfitted log-log slope of time per step against N (CPU time):\n");
+    for (const auto& l : slope_lines) fmt::print("{}\n", l);
+    write_csv(out_dir, "scaling.csv", csv);
+    write_csv(out_dir, "slopes.csv", slopes);
   }
-  // Cost of one evaluation relative to standard SPH at the same particle count: the corrected
-  // formulations add a pass for the correction matrices (and corrected SPH one for the stress).
-  bool header = false;
-  for (const auto& c : costs) {
-    const auto standard = std::find_if(costs.begin(), costs.end(), [&](const Cost& s) {
-      return s.formulation == "standard" && s.particles == c.particles;
-    });
-    if (c.formulation == "standard" || standard == costs.end()) continue;
-    if (!header) {
-      fmt::print("\ncost relative to standard at the same N:\n{:<20} {:>8} {:>16} {:>16}\n", "formulation", "N",
-                 "rhs (fresh)", "rhs (in a run)");
-      header = true;
-    }
-    fmt::print("{:<20} {:>8} {:>15.2f}x {:>15.2f}x\n", c.formulation, c.particles, c.rhs_fresh / standard->rhs_fresh,
-               c.rhs_run / standard->rhs_run);
+
+  if (wants("order")) {
+    fmt::print("\n== particle numbering, standard SPH, cell list, 1 thread, CPU ms (ratio: / input order) ==\n");
+    fmt::print("{:<10} {:>8} {:<9} {:>10} {:>7} {:>10} {:>7} {:>10} {:>7} {:>10} {:>7}\n", "scene", "N", "order",
+               "search ms", "ratio", "loops ms", "ratio", "rhs ms", "ratio", "step ms", "ratio");
+    std::string csv = "scene,particles,order,search_ms,loops_ms,rhs_fresh_ms,step_ms,step_ms_wall,search_ratio,"
+                      "loops_ratio,rhs_ratio,step_ratio," + prov.columns() + "\n";
+    const std::vector<std::string> orders = {"input", "cells", "morton", "hilbert", "shuffled"};
+    for (const auto& scene : scenes)
+      for (long size : order_sizes) {
+        RhsCost base;
+        double base_step = 0;
+        for (const auto& order : orders) {
+          SceneSetup s1 = make_setup(scene, size, "standard", order);
+          const RhsCost c = measure_rhs(s1, "standard", "cell-list", seconds);
+          SceneSetup s2 = make_setup(scene, size, "standard", order);
+          const RunCost r = measure_run(s2, "standard", "cell-list", steps_for(size, quick));
+          if (order == "input") base = c, base_step = r.step_cpu;
+          fmt::print("{:<10} {:>8} {:<9} {:>10.3f} {:>7.3f} {:>10.3f} {:>7.3f} {:>10.3f} {:>7.3f} {:>10.3f} {:>7.3f}\n",
+                     scene, c.particles, order, 1e3 * c.search.cpu, c.search.cpu / base.search.cpu, 1e3 * c.loops.cpu,
+                     c.loops.cpu / base.loops.cpu, 1e3 * c.rhs.cpu, c.rhs.cpu / base.rhs.cpu, 1e3 * r.step_cpu,
+                     r.step_cpu / base_step);
+          csv += fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.4f},{:.4f},{:.4f},{:.4f},{}\n", scene,
+                             c.particles, order, 1e3 * c.search.cpu, 1e3 * c.loops.cpu, 1e3 * c.rhs.cpu,
+                             1e3 * r.step_cpu, 1e3 * r.step_seconds, c.search.cpu / base.search.cpu,
+                             c.loops.cpu / base.loops.cpu, c.rhs.cpu / base.rhs.cpu, r.step_cpu / base_step,
+                             prov.values());
+        }
+      }
+    write_csv(out_dir, "order.csv", csv);
   }
-  if (!csv_path.empty()) std::ofstream(csv_path) << csv;
+
+  if (wants("memory")) {
+    const long n1 = quick ? 20000 : 100000, n2 = quick ? 80000 : 400000;
+    fmt::print("\n== memory: peak RSS (VmHWM) of a child that builds the system and takes 3 steps, cell list ==\n");
+    fmt::print("{:<10} {:<19} {:>8} {:>10} {:>8} {:>10} {:>12}\n", "scene", "formulation", "N1", "HWM1 kB", "N2",
+               "HWM2 kB", "bytes/part.");
+    std::string csv = "scene,formulation,n1,hwm1_kb,n2,hwm2_kb,bytes_per_particle," + prov.columns() + "\n";
+    char exe[4096];
+    const auto len = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    exe[len > 0 ? len : 0] = '\0';
+    for (const auto& scene : scenes)
+      for (const auto& form : forms) {
+        long hwm[2] = {0, 0}, n[2] = {0, 0};
+        const long want[2] = {n1, n2};
+        for (int k = 0; k < 2; ++k) {
+          const std::string cmd = fmt::format("'{}' --memory-probe {} {} {}", exe, scene, form, want[k]);
+          FILE* p = popen(cmd.c_str(), "r");
+          if (p == nullptr || std::fscanf(p, "%ld %ld", &hwm[k], &n[k]) != 2) hwm[k] = -1;
+          if (p != nullptr) pclose(p);
+        }
+        const double bytes = 1024.0 * static_cast<double>(hwm[1] - hwm[0]) / static_cast<double>(n[1] - n[0]);
+        fmt::print("{:<10} {:<19} {:>8} {:>10} {:>8} {:>10} {:>12.0f}\n", scene, form, n[0], hwm[0], n[1], hwm[1],
+                   bytes);
+        csv += fmt::format("{},{},{},{},{},{},{:.1f},{}\n", scene, form, n[0], hwm[0], n[1], hwm[1], bytes,
+                           prov.values());
+      }
+    write_csv(out_dir, "memory.csv", csv);
+  }
+  fmt::print("\nload average at end {}\n", load_average());
   return 0;
 }

@@ -30,6 +30,8 @@ class VerletList {
   }
 
   [[nodiscard]] long builds() const { return builds_; }
+  /// The list as last built (radius + skin), for inspection (memory accounting in the benchmark).
+  [[nodiscard]] const NeighbourList& list() const { return list_; }
   [[nodiscard]] double radius() const { return radius_; }
   [[nodiscard]] double skin() const { return skin_; }
   [[nodiscard]] const NeighbourSearch<Dim>& search() const { return *search_; }

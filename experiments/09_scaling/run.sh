@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Performance and scaling (issue 6, "Speed"): runs molsph_benchmark (pair interactions per
+# second, particle-steps per second, 2-thread efficiency, time per step against N from 1e3 to
+# 1e6 with its log-log slope, the effect of the particle numbering, bytes per particle) for the
+# drop and the dam break, every formulation, both neighbour searches; writes the CSVs and the
+# log into out/ and plots out/scaling.png, out/order.png. --quick (CI): N up to 1.6e4, under a
+# minute. The full run takes about 10 minutes on 2 cores.
+#   experiments/09_scaling/run.sh [--quick]
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+bench=${MOLSPH_BENCHMARK:-$root/build/release/molsph_benchmark}
+out=${OUT:-$here/out}
+[ -x "$bench" ] || { echo "run.sh: no benchmark binary at $bench (build first: cmake --workflow --preset release)" >&2; exit 2; }
+mode=()
+for arg in "$@"; do
+  case "$arg" in
+    --quick) mode=(--quick) ;;
+    *) echo "run.sh: unknown argument $arg (only --quick)" >&2; exit 2 ;;
+  esac
+done
+mkdir -p "$out"
+{
+  echo "# $(date -u +%Y-%m-%dT%H:%M:%SZ) $(uname -n) cores=$(nproc) commit=$(git -C "$root" rev-parse --short=12 HEAD 2>/dev/null || echo unknown)"
+  echo "# $bench --out $out ${mode[*]}"
+} > "$out/benchmark.log"
+"$bench" --out "$out" "${mode[@]}" 2>&1 | tee -a "$out/benchmark.log"
+/usr/bin/python3 "$here/plot.py" --out "$out"
