@@ -262,4 +262,24 @@ BOOST_AUTO_TEST_CASE(final_csv_keeps_the_scene_ids) {
   BOOST_TEST(worst <= 1e-10);
 }
 
+// A renumbered run resumes from its checkpoint bit for bit: the checkpoint holds the state in the
+// internal order, and the resumed run rebuilds the same renumbering from the same resolved
+// parameters (particle_order is one of them), so final.csv is the uninterrupted run's, bytewise.
+BOOST_AUTO_TEST_CASE(renumbered_run_resumes_bit_for_bit) {
+  RunOptions o;
+  o.scene = "elliptical-drop";
+  o.output = fresh_dir("resume");
+  o.quiet = true;
+  o.vtk = false;
+  o.t_end = 2e-3;
+  o.output_every = 1e-4;
+  o.checkpoint_every = 1.1e-3;
+  o.assignments = {"particles=300", "particle_order=hilbert"};
+  BOOST_REQUIRE(run_simulation(o).status == "ok");
+  BOOST_REQUIRE(fs::exists(o.output / "checkpoint"));
+  const std::string uninterrupted = read(o.output / "final.csv");
+  BOOST_REQUIRE(resume_simulation(o.output, true).status == "ok");
+  BOOST_TEST(read(o.output / "final.csv") == uninterrupted);
+}
+
 BOOST_AUTO_TEST_SUITE_END()
