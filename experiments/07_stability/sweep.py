@@ -225,7 +225,10 @@ class Sweep:
                     "cfl_unstable": hi if hi is not None else math.nan,
                     "cfl_per_stage": lo / st if lo is not None else math.nan, "runs": len(tried),
                     "non_monotonic": int(non_mono),
-                    "reason_at_unstable": tried[hi]["reason"] if hi is not None else ""})
+                    "reason_at_unstable": tried[hi]["reason"] if hi is not None else "",
+                    # the bracket's provenance: that of its run at the largest stable C (or the
+                    # smallest unstable one); every run of the bracket is in stability_runs.csv
+                    **{k: tried[lo if lo is not None else hi][k] for k in mx.PROVENANCE_COLUMNS}})
 
     def part_a(self):
         limits = mx.CsvLog(self.out / "cfl_limits.csv", LIMIT_COLUMNS)
