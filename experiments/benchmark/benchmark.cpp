@@ -5,7 +5,10 @@
 //            interactions per second, and the cost of a step inside a run (modified Euler, CFL
 //            0.3, Verlet skin 0.1 of 2h, everything counted: list rebuilds, CFL rule, state
 //            checks, vector updates); particle-steps per second
-//   threads  parallel efficiency on 2 threads, T1 / (2 T2), of the pair loops and of a run step
+//   threads  parallel efficiency on 2 threads, T1 / (2 T2) in wall time, of the pair loops, of
+//            one RHS with a fresh search and of a run step; and, from the CPU time of each
+//            thread at 2 threads, the serial fraction of a step and Amdahl's bound on its
+//            efficiency on an idle machine (needs OMP_WAIT_POLICY=passive, see the section)
 //   scaling  time per step in a run against N (1e3 .. 1e6), with the fitted log-log slope
 //   order    the effect of the particle numbering (scene/particle_order.hpp): input order,
 //            cell-grid, Morton, Hilbert, and a random shuffle as the worst case
@@ -20,6 +23,7 @@
 //
 //   molsph_benchmark [--quick] [--out DIR] [--sections rhs,threads,scaling,order,memory]
 //                    [--sizes 1000,10000,...] [--order-sizes 10000,...] [--seconds S]
+//                    [--thread-reps R]
 //   molsph_benchmark --memory-probe SCENE FORMULATION N      (internal: prints VmHWM in kB)
 #include <algorithm>
 #include <chrono>
@@ -98,6 +102,24 @@ double cpu_seconds() {
   timespec ts{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+/// CPU seconds of each thread of the OpenMP team (index = thread number), read inside a
+/// parallel region: libgomp keeps the same pool of threads from region to region.
+std::vector<double> team_cpu_seconds() {
+#ifdef MOLSPH_HAVE_OPENMP
+  std::vector<double> t(static_cast<std::size_t>(omp_get_max_threads()), 0.0);
+#pragma omp parallel
+  {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    t[static_cast<std::size_t>(omp_get_thread_num())] =
+        static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+  return t;
+#else
+  return {0.0};
+#endif
 }
 
 /// Wall and CPU seconds. On a shared machine the wall time includes the time other jobs held
@@ -219,6 +241,7 @@ RhsCost measure_rhs(SceneSetup& s, const std::string& formulation, const std::st
 struct RunCost {
   long particles = 0, pairs = 0, steps = 0;
   double step_seconds = 0, step_cpu = 0, rhs_per_step = 0, builds_per_step = 0;
+  std::vector<double> thread_cpu;  // CPU seconds a step of each OpenMP thread (0 = the master)
 };
 
 struct StopRun {};
@@ -236,8 +259,10 @@ RunCost measure_run(SceneSetup& s, const std::string& formulation, const std::st
   Clock::time_point t1;
   double c1 = 0;
   long evals1 = 0, builds1 = 0;
+  std::vector<double> team1, team2;
   integrator->set_step_observer([&](double, const IntegratorStats& st) {
     if (st.steps == 1) {
+      team1 = team_cpu_seconds();
       t1 = Clock::now();
       c1 = cpu_seconds();
       evals1 = sys->rhs_evaluations();
@@ -251,7 +276,10 @@ RunCost measure_run(SceneSetup& s, const std::string& formulation, const std::st
   }
   const double wall = std::chrono::duration<double>(Clock::now() - t1).count();
   const double cpu = cpu_seconds() - c1;
+  team2 = team_cpu_seconds();
   RunCost r;
+  for (std::size_t k = 0; k < team2.size() && k < team1.size(); ++k)
+    r.thread_cpu.push_back((team2[k] - team1[k]) / static_cast<double>(steps));
   r.particles = sys->layout().particles;
   if (count_pairs) {  // pairs within the support (not the list's support + skin) at the end state
     NeighbourList list;
@@ -321,6 +349,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> sections = {"rhs", "threads", "scaling", "order", "memory"};
   std::vector<std::string> sizes_arg, order_sizes_arg;
   double seconds = 0.0;
+  int thread_reps = 2;
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
     auto value = [&]() -> std::string {
@@ -336,6 +365,7 @@ int main(int argc, char** argv) {
     else if (a == "--sizes") sizes_arg = split(value());
     else if (a == "--order-sizes") order_sizes_arg = split(value());
     else if (a == "--seconds") seconds = std::stod(value());
+    else if (a == "--thread-reps") thread_reps = std::max(1, std::stoi(value()));
     else {
       fmt::print(stderr, "molsph_benchmark: unknown option '{}'\n", a);
       return 2;
@@ -406,19 +436,27 @@ int main(int argc, char** argv) {
 
   if (wants("threads")) {
 #ifdef MOLSPH_HAVE_OPENMP
-    fmt::print("\n== parallel efficiency T1 / (2 T2) in wall time, cell list, N ~ {} ==\n", thread_size);
-    fmt::print("{:<10} {:<19} {:>8} {:>11} {:>11} {:>8} {:>11} {:>11} {:>8}\n", "scene", "formulation", "N",
-               "loops 1t ms", "loops 2t ms", "eff", "step 1t ms", "step 2t ms", "eff");
-    std::string csv = "scene,formulation,particles,loops_ms_1,loops_ms_2,efficiency_loops,step_ms_1,step_ms_2,"
-                      "efficiency_step,loops_cpu_ms_1,loops_cpu_ms_2,step_cpu_ms_1,step_cpu_ms_2," +
+    const char* policy = std::getenv("OMP_WAIT_POLICY");
+    const std::string wait_policy = policy != nullptr ? policy : "default";
+    fmt::print("\n== parallel efficiency T1 / (2 T2) in wall time, cell list, N ~ {}, best of {} (OMP_WAIT_POLICY {}) ==\n",
+               thread_size, thread_reps, wait_policy);
+    fmt::print("{:<10} {:<19} {:>8} {:>9} {:>9} {:>7} {:>9} {:>9} {:>7} {:>9} {:>9} {:>7}  {:>9} {:>9} {:>9} {:>8} {:>7}\n",
+               "scene", "formulation", "N", "loops 1t", "loops 2t", "eff", "rhs 1t", "rhs 2t", "eff", "step 1t",
+               "step 2t", "eff", "cpu 1t", "cpu 2t:0", "cpu 2t:1", "serial", "bound");
+    std::string csv = "scene,formulation,particles,loops_ms_1,loops_ms_2,efficiency_loops,rhs_fresh_ms_1,"
+                      "rhs_fresh_ms_2,efficiency_rhs_fresh,step_ms_1,step_ms_2,efficiency_step,loops_cpu_ms_1,"
+                      "loops_cpu_ms_2,step_cpu_ms_1,step_cpu_ms_2,step_cpu_ms_2_thread0,step_cpu_ms_2_thread1,"
+                      "serial_fraction,amdahl_bound,omp_wait_policy,load_before,load_after," +
                       prov.columns() + "\n";
     for (const auto& scene : scenes)
       for (const auto& form : forms) {
-        Timing loops[2], step[2];
+        Timing loops[2], rhs[2], step[2];
+        std::vector<double> team;  // per-thread CPU of the 2-thread step with the least master CPU
         long n = 0;
-        // Interleaved 1, 2, 1, 2 threads, best of two each, so that a burst of load from other
-        // jobs does not fall on one thread count only.
-        for (int rep = 0; rep < 2; ++rep)
+        const std::string load_before = load_average();
+        // Interleaved 1, 2, 1, 2 threads, best of the repetitions each, so that a burst of load
+        // from other jobs does not fall on one thread count only.
+        for (int rep = 0; rep < thread_reps; ++rep)
           for (int t = 1; t <= 2; ++t) {
             set_threads(t);
             SceneSetup s1 = make_setup(scene, thread_size, form, "input");
@@ -427,23 +465,44 @@ int main(int argc, char** argv) {
             const RunCost r = measure_run(s2, form, "cell-list", steps_for(thread_size, quick));
             n = c.particles;
             auto& l = loops[t - 1];
+            auto& f = rhs[t - 1];
             auto& st = step[t - 1];
-            if (rep == 0 || c.loops.wall < l.wall) l = c.loops;
-            if (rep == 0 || r.step_seconds < st.wall) st = {r.step_seconds, r.step_cpu};
+            if (rep == 0 || c.loops.wall < l.wall) l.wall = c.loops.wall;
+            if (rep == 0 || c.loops.cpu < l.cpu) l.cpu = c.loops.cpu;
+            if (rep == 0 || c.rhs.wall < f.wall) f = c.rhs;
+            if (rep == 0 || r.step_seconds < st.wall) st.wall = r.step_seconds;
+            if (rep == 0 || r.step_cpu < st.cpu) st.cpu = r.step_cpu;
+            if (t == 2 && r.thread_cpu.size() >= 2 && (team.empty() || r.thread_cpu[0] < team[0])) team = r.thread_cpu;
           }
         set_threads(1);
-        fmt::print("{:<10} {:<19} {:>8} {:>11.3f} {:>11.3f} {:>7.1f}% {:>11.3f} {:>11.3f} {:>7.1f}%\n", scene, form, n,
-                   1e3 * loops[0].wall, 1e3 * loops[1].wall, 100 * loops[0].wall / (2 * loops[1].wall),
-                   1e3 * step[0].wall, 1e3 * step[1].wall, 100 * step[0].wall / (2 * step[1].wall));
-        csv += fmt::format("{},{},{},{:.6g},{:.6g},{:.4f},{:.6g},{:.6g},{:.4f},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", scene,
-                           form, n, 1e3 * loops[0].wall, 1e3 * loops[1].wall, loops[0].wall / (2 * loops[1].wall),
-                           1e3 * step[0].wall, 1e3 * step[1].wall, step[0].wall / (2 * step[1].wall),
-                           1e3 * loops[0].cpu, 1e3 * loops[1].cpu, 1e3 * step[0].cpu, 1e3 * step[1].cpu,
-                           prov.values());
+        // Amdahl from CPU time (load-independent as far as CPU time is): at 2 threads the master
+        // runs the serial parts and its half of the parallel ones (c0 = S + P/2), the other
+        // thread only its half (c1 = P/2) - provided idle threads sleep rather than spin
+        // (OMP_WAIT_POLICY=passive). Serial fraction S / (S + P) = (c0 - c1) / (c0 + c1), and on
+        // an idle machine T2 >= c0, so the efficiency is at most (c0 + c1) / (2 c0).
+        const double c0 = team.size() >= 2 ? team[0] : 0.0, c1 = team.size() >= 2 ? team[1] : 0.0;
+        const double serial = (c0 - c1) / (c0 + c1), bound = (c0 + c1) / (2 * c0);
+        const std::string load_after = load_average();
+        fmt::print("{:<10} {:<19} {:>8} {:>9.3f} {:>9.3f} {:>6.1f}% {:>9.3f} {:>9.3f} {:>6.1f}% {:>9.3f} {:>9.3f} {:>6.1f}%  "
+                   "{:>9.3f} {:>9.3f} {:>9.3f} {:>7.1f}% {:>6.1f}%  load {}\n",
+                   scene, form, n, 1e3 * loops[0].wall, 1e3 * loops[1].wall, 100 * loops[0].wall / (2 * loops[1].wall),
+                   1e3 * rhs[0].wall, 1e3 * rhs[1].wall, 100 * rhs[0].wall / (2 * rhs[1].wall), 1e3 * step[0].wall,
+                   1e3 * step[1].wall, 100 * step[0].wall / (2 * step[1].wall), 1e3 * step[0].cpu, 1e3 * c0, 1e3 * c1,
+                   100 * serial, 100 * bound, load_after);
+        csv += fmt::format("{},{},{},{:.6g},{:.6g},{:.4f},{:.6g},{:.6g},{:.4f},{:.6g},{:.6g},{:.4f},{:.6g},{:.6g},{:.6g},"
+                           "{:.6g},{:.6g},{:.6g},{:.4f},{:.4f},{},{},{},{}\n",
+                           scene, form, n, 1e3 * loops[0].wall, 1e3 * loops[1].wall,
+                           loops[0].wall / (2 * loops[1].wall), 1e3 * rhs[0].wall, 1e3 * rhs[1].wall,
+                           rhs[0].wall / (2 * rhs[1].wall), 1e3 * step[0].wall, 1e3 * step[1].wall,
+                           step[0].wall / (2 * step[1].wall), 1e3 * loops[0].cpu, 1e3 * loops[1].cpu,
+                           1e3 * step[0].cpu, 1e3 * step[1].cpu, 1e3 * c0, 1e3 * c1, serial, bound, wait_policy,
+                           load_before, load_after, prov.values());
       }
     write_csv(out_dir, "threads.csv", csv);
 #else
     fmt::print("\n(threads: built without OpenMP, skipped)\n");
+    (void)thread_reps;
+    (void)thread_size;
 #endif
   }
 

@@ -1,6 +1,7 @@
 #include "molsph/integrator/explicit_midpoint.hpp"
 
 #include "molsph/core/error.hpp"
+#include "molsph/core/parallel.hpp"
 
 namespace molsph {
 
@@ -27,9 +28,17 @@ const double* ExplicitMidpoint::derivative_for_step_rule() {
 
 void ExplicitMidpoint::step(double dt) {
   if (!k1_current_) evaluate(t_, y_, k1_.data());
-  for (long k = 0; k < n_; ++k) y_mid_[k] = y_[k] + 0.5 * dt * k1_[k];
+  double* y = y_;
+  const double* k1 = k1_.data();
+  const double* k2 = k2_.data();
+  double* ym = y_mid_.data();
+  parallel::for_blocks(n_, [&](long b, long e) {
+    for (long k = b; k < e; ++k) ym[k] = y[k] + 0.5 * dt * k1[k];
+  });
   evaluate(t_ + 0.5 * dt, y_mid_.data(), k2_.data());
-  for (long k = 0; k < n_; ++k) y_[k] += dt * k2_[k];
+  parallel::for_blocks(n_, [&](long b, long e) {
+    for (long k = b; k < e; ++k) y[k] += dt * k2[k];
+  });
   k1_current_ = false;
 }
 

@@ -1,6 +1,7 @@
 #include "molsph/integrator/velocity_verlet.hpp"
 
 #include "molsph/core/error.hpp"
+#include "molsph/core/parallel.hpp"
 
 namespace molsph {
 
@@ -30,18 +31,36 @@ void VelocityVerlet::step(double dt) {
   const double half = 0.5 * dt;
   double* f = f_.data();
   double* yp = y_pred_.data();
+  double* y = y_;
+  double* ve = v_eval_.data();
+  // Element-wise in fixed blocks (core/parallel.hpp): the same bits at any thread count.
   // Drift (needs v_n, a_n and the XSPH increment of the last evaluation).
-  for (long k = 0; k < len; ++k)
-    y_[xo + k] += dt * (y_[vo + k] + half * f[vo + k] + (f[xo + k] - v_eval_[k]));
-  // Predict v and rho to n+1 with the old derivative, positions as drifted.
-  for (long k = 0; k < n_; ++k) yp[k] = (k >= xo && k < xo + len) ? y_[k] : y_[k] + dt * f[k];
-  // Keep the old derivative's v and rho parts in y_ via the trapezoidal update below.
-  for (long k = 0; k < n_; ++k)
-    if (k < xo || k >= xo + len) y_[k] += half * f[k];
-  for (long k = 0; k < len; ++k) v_eval_[k] = yp[vo + k];
+  parallel::for_blocks(len, [&](long b, long e) {
+    for (long k = b; k < e; ++k) y[xo + k] += dt * (y[vo + k] + half * f[vo + k] + (f[xo + k] - ve[k]));
+  });
+  // Predict v and rho to n+1 with the old derivative, positions as drifted; keep the old
+  // derivative's v and rho parts in y_ via the trapezoidal update below. Outside the
+  // position block [xo, xo + len) only.
+  const auto predict_and_kick = [&](long b, long e) {
+    for (long k = b; k < e; ++k) {
+      yp[k] = y[k] + dt * f[k];
+      y[k] += half * f[k];
+    }
+  };
+  parallel::for_blocks(xo, predict_and_kick);
+  parallel::for_blocks(xo + len, n_, predict_and_kick);
+  parallel::for_blocks(len, [&](long b, long e) {
+    for (long k = b; k < e; ++k) yp[xo + k] = y[xo + k];
+  });
+  parallel::for_blocks(len, [&](long b, long e) {
+    for (long k = b; k < e; ++k) ve[k] = yp[vo + k];
+  });
   evaluate(t_ + dt, yp, f);
-  for (long k = 0; k < n_; ++k)
-    if (k < xo || k >= xo + len) y_[k] += half * f[k];
+  const auto kick = [&](long b, long e) {
+    for (long k = b; k < e; ++k) y[k] += half * f[k];
+  };
+  parallel::for_blocks(xo, kick);
+  parallel::for_blocks(xo + len, n_, kick);
 }
 
 }  // namespace molsph

@@ -1,13 +1,21 @@
 // Bit-for-bit identical results for any thread count: every pair loop is a gather over a
 // neighbour list in ascending order, each particle's sums are formed by one thread in a fixed
-// order, and the integrators' vector operations are serial. A fixed-step and an adaptive run of
-// the drop with 1 and with 2 threads must agree in every bit of the final state and in the
-// step counts (an adaptive controller amplifies any round-off difference into different steps).
+// order; the cell-list build, the Verlet-list check, the integrators' element-wise updates, the
+// CFL rule and the state checks run in parallel in fixed blocks (core/parallel.hpp); SUNDIALS'
+// vector operations (norms) are serial. Fixed-step runs (modified Euler, midpoint, Verlet, at
+// the CFL rule) and an adaptive run of the drop, and a dam break, with 1 and with 2 threads
+// must agree in every bit of the final state and in the step counts (an adaptive controller
+// amplifies any round-off difference into different steps). The cell list built with 1, 2 and
+// 3 threads must be the same list element for element, and the state checks must name the same
+// (lowest) failing particle.
 #include <boost/test/data/monomorphic.hpp>
 #include <boost/test/data/test_case.hpp>
 #include <boost/test/unit_test.hpp>
 
 #include <cstring>
+#include <limits>
+#include <string>
+#include <utility>
 #include <vector>
 
 #ifdef MOLSPH_HAVE_OPENMP
@@ -19,6 +27,8 @@
 #include "molsph/formulation/registry.hpp"
 #include "molsph/integrator/registry.hpp"
 #include "molsph/neighbour/registry.hpp"
+#include "molsph/neighbour/cell_list.hpp"
+#include "molsph/scene/dam_break.hpp"
 #include "molsph/scene/elliptical_drop.hpp"
 
 namespace bdata = boost::unit_test::data;
@@ -31,22 +41,43 @@ struct Outcome {
   IntegratorStats stats;
 };
 
-Outcome run(const std::string& formulation, const std::string& integrator, bool adaptive, int threads) {
+void set_threads(int threads) {
 #ifdef MOLSPH_HAVE_OPENMP
   omp_set_num_threads(threads);
 #else
   (void)threads;  // the suite is disabled without OpenMP
 #endif
+}
+
+SceneSetup drop_setup(const std::string& formulation, ParameterSet& p) {
   EllipticalDrop scene;
-  ParameterSet p;
   declare_formulation_parameters(formulation, p);
   scene.declare_parameters(p);
   p.set("particles", "2000");
   SceneSetup s = scene.build(p);
   apply_formulation_parameters(p, *s.model);
+  return s;
+}
+
+Outcome run(const std::string& formulation, const std::string& integrator, bool adaptive, int threads,
+            bool dam_break = false) {
+  set_threads(threads);
+  ParameterSet p;
+  SceneSetup s;
+  if (dam_break) {  // gravity, the Lennard-Jones walls and the containment check
+    DamBreakScene scene(false);
+    declare_formulation_parameters(formulation, p);
+    scene.declare_parameters(p);
+    p.set("dx", "0.04");
+    s = scene.build(p);
+    apply_formulation_parameters(p, *s.model);
+  } else {
+    s = drop_setup(formulation, p);
+  }
   const double support = 2.0 * s.model->h;
   SphSystem<2> sys(s.model, make_formulation<2>(formulation, "cubic-spline", *s.model),
                    make_neighbour_search<2>("cell-list"), support, 0.1 * support);
+  for (auto& f : s.forces) sys.add_body_force(std::move(f));
   SundialsContext ctx;
   SerialVector y(sys.size(), ctx);
   StateView<2> v(sys.layout(), y.data());
@@ -64,11 +95,9 @@ Outcome run(const std::string& formulation, const std::string& integrator, bool 
   }
   auto integ = make_integrator(integrator);
   integ->initialize(sys, 0.0, y, c);
-  integ->advance_to(1e-3);
+  integ->advance_to(dam_break ? 2e-2 : 1e-3);
   Outcome o{std::vector<double>(y.data(), y.data() + y.size()), integ->stats()};
-#ifdef MOLSPH_HAVE_OPENMP
-  omp_set_num_threads(1);
-#endif
+  set_threads(1);
   return o;
 }
 
@@ -89,14 +118,113 @@ std::vector<std::string> formulation_names() {
 BOOST_AUTO_TEST_SUITE(thread_determinism, *boost::unit_test::enable_if<kHaveOpenMP>())
 
 BOOST_DATA_TEST_CASE(one_and_two_threads_agree_bit_for_bit, bdata::make(formulation_names()), formulation) {
-  for (const auto& [integrator, adaptive] :
-       std::vector<std::pair<std::string, bool>>{{"modified-euler", false}, {"dormand-prince", true}}) {
+  for (const auto& [integrator, adaptive] : std::vector<std::pair<std::string, bool>>{
+           {"modified-euler", false}, {"midpoint", false}, {"verlet", false}, {"dormand-prince", true}}) {
     const Outcome a = run(formulation, integrator, adaptive, 1), b = run(formulation, integrator, adaptive, 2);
     BOOST_TEST(a.stats.steps == b.stats.steps);
     BOOST_TEST(a.stats.rhs_evaluations == b.stats.rhs_evaluations);
     BOOST_REQUIRE_EQUAL(a.y.size(), b.y.size());
     BOOST_TEST(std::memcmp(a.y.data(), b.y.data(), a.y.size() * sizeof(double)) == 0, integrator);
   }
+}
+
+BOOST_AUTO_TEST_CASE(dam_break_one_and_two_threads_agree_bit_for_bit) {
+  const Outcome a = run("standard", "modified-euler", false, 1, true);
+  const Outcome b = run("standard", "modified-euler", false, 2, true);
+  BOOST_TEST(a.stats.steps > 10);
+  BOOST_TEST(a.stats.steps == b.stats.steps);
+  BOOST_REQUIRE_EQUAL(a.y.size(), b.y.size());
+  BOOST_TEST(std::memcmp(a.y.data(), b.y.data(), a.y.size() * sizeof(double)) == 0);
+}
+
+// The parallel cell-list build (per-thread ranges concatenated in order) is the serial one,
+// element for element, also for a team that does not divide the particles evenly, and for a
+// scattered (shuffled) numbering with a far-away particle.
+BOOST_AUTO_TEST_CASE(cell_list_is_the_same_for_any_thread_count) {
+  ParameterSet p;
+  const SceneSetup s = drop_setup("standard", p);
+  Eigen::Matrix<double, 2, Eigen::Dynamic> x = s.x;
+  Eigen::Matrix<double, 2, Eigen::Dynamic> scattered(2, x.cols());
+  for (long i = 0; i < x.cols(); ++i) scattered.col(i) = x.col((i * 7919) % x.cols());
+  scattered(0, 5) = 40.0;  // a particle far away: coarser cells
+  const double radius = 2.2 * s.model->h;
+  for (const auto* positions : {&x, &scattered}) {
+    NeighbourList reference;
+    set_threads(1);
+    CellListSearch<2>().build(*positions, radius, reference);
+    BOOST_TEST(reference.pairs() > 10 * positions->cols());
+    CellListSearch<2> reused;  // one search object reused across thread counts, as a run does
+    for (int threads : {2, 3, 1, 2}) {
+      set_threads(threads);
+      NeighbourList list;
+      reused.build(*positions, radius, list);
+      BOOST_TEST(list.offsets == reference.offsets, threads << " threads");
+      BOOST_TEST(list.indices == reference.indices, threads << " threads");
+    }
+  }
+  set_threads(1);
+}
+
+// stable_dt and check_state: the same minimum and the same (lowest) failing particle and
+// message at 1 and 2 threads.
+BOOST_AUTO_TEST_CASE(step_rule_and_state_checks_are_the_same_for_any_thread_count) {
+  ParameterSet p;
+  SceneSetup s = drop_setup("standard", p);
+  const double support = 2.0 * s.model->h;
+  SphSystem<2> sys(s.model, make_formulation<2>("standard", "cubic-spline", *s.model),
+                   make_neighbour_search<2>("cell-list"), support, 0.1 * support);
+  std::vector<double> y(static_cast<std::size_t>(sys.size())), f(y.size());
+  StateView<2> v(sys.layout(), y.data());
+  v.v = s.v;
+  v.x = s.x;
+  v.rho = s.rho;
+  sys.rhs(0.0, y.data(), f.data());
+  auto dt_with = [&](int threads) {
+    set_threads(threads);
+    const double dt = sys.stable_dt(y.data(), f.data(), 0.3);
+    set_threads(1);
+    return dt;
+  };
+  const double dt1 = dt_with(1);
+  BOOST_TEST(dt1 > 0.0);
+  const double dt2 = dt_with(2);
+  BOOST_TEST(std::memcmp(&dt1, &dt2, sizeof dt1) == 0);
+
+  auto failure = [&](int threads) {
+    set_threads(threads);
+    std::pair<long, std::string> r{-2, ""};
+    try {
+      sys.check_state(1.0, y.data());
+      r = {-1, ""};
+    } catch (const UnstableError& e) {
+      r = {e.particle(), e.what()};
+    }
+    set_threads(1);
+    return r;
+  };
+  auto agree = [&] {
+    const auto a = failure(1), b = failure(2);
+    BOOST_TEST(a.first == b.first);
+    BOOST_TEST(a.second == b.second);
+  };
+  BOOST_TEST(failure(1).first == -1);
+  BOOST_TEST(failure(2).first == -1);
+  // Failures in the second thread's half and in the first: the lowest one is named.
+  v.rho[1900] = -1.0;
+  agree();
+  BOOST_TEST(failure(2).first == 1900);
+  v.x(0, 1500) = 1e6;  // leaves the domain
+  BOOST_TEST(failure(2).first == 1500);
+  agree();
+  v.rho[1500] = 0.0;  // the same particle: the domain is reported first, as serially
+  agree();
+  BOOST_TEST(failure(2).second.find("left the domain") != std::string::npos);
+  v.v(1, 1700) = std::numeric_limits<double>::quiet_NaN();  // non-finite is checked first
+  BOOST_TEST(failure(2).first == 1700);
+  agree();
+  v.x(1, 3) = std::numeric_limits<double>::infinity();
+  BOOST_TEST(failure(2).first == 3);
+  agree();
 }
 
 BOOST_AUTO_TEST_SUITE_END()

@@ -16,6 +16,7 @@
 
 #include "molsph/core/error.hpp"
 #include "molsph/core/ode_system.hpp"
+#include "molsph/core/parallel.hpp"
 #include "molsph/core/state_layout.hpp"
 #include "molsph/formulation/formulation.hpp"
 #include "molsph/neighbour/verlet_list.hpp"
@@ -60,31 +61,44 @@ class SphSystem final : public OdeSystem {
     const ConstStateView<Dim> y(layout_, y_data);
     const ConstStateView<Dim> dydt(layout_, ydot_data);
     const double h = model_->h;
+    // Per-block minima combined in block order. std::min(dt, x) keeps dt unless x < dt, so a
+    // NaN candidate is skipped and, among equal candidates (+0 and -0), the first one stays:
+    // the block-wise result is the serial loop's, bit for bit, at any thread count.
+    const auto minima = parallel::per_block<double>(y.particles(), [&](long begin, long end) {
+      double m = std::numeric_limits<double>::infinity();
+      for (long i = begin; i < end; ++i) {
+        const double signal = model_->eos.sound_speed(y.rho[i]) + y.v.col(i).norm();
+        const double a = dydt.v.col(i).norm();
+        m = std::min(m, h / signal);
+        if (a > 0.0) m = std::min(m, std::sqrt(h / a));
+      }
+      return m;
+    });
     double dt = std::numeric_limits<double>::infinity();
-    for (long i = 0; i < y.particles(); ++i) {
-      const double signal = model_->eos.sound_speed(y.rho[i]) + y.v.col(i).norm();
-      const double a = dydt.v.col(i).norm();
-      dt = std::min(dt, h / signal);
-      if (a > 0.0) dt = std::min(dt, std::sqrt(h / a));
-    }
+    for (const double m : minima) dt = std::min(dt, m);
     return cfl * dt;
   }
 
   void check_state(double t, const double* y_data) const override {
     const ConstStateView<Dim> y(layout_, y_data);
     require_finite(y);
-    for (long i = 0; i < y.particles(); ++i) {
+    // The lowest failing particle, and for it the first failing test, as the serial loops
+    // (domain, then density, for each particle in turn; then the containment) report it.
+    const long n = y.particles();
+    const auto outside = [&](long i) {
       const auto xi = y.x.col(i);
-      if ((xi.array() < model_->domain_lo.array()).any() || (xi.array() > model_->domain_hi.array()).any())
-        throw UnstableError(fmt::format("particle {} left the domain at t = {:.6g}", i, t), i);
-      if (!(y.rho[i] > 0.0))
-        throw UnstableError(fmt::format("particle {} has non-positive density at t = {:.6g}", i, t), i);
+      return (xi.array() < model_->domain_lo.array()).any() || (xi.array() > model_->domain_hi.array()).any();
+    };
+    const long bad = parallel::first_index(n, [&](long i) { return outside(i) || !(y.rho[i] > 0.0); });
+    if (bad >= 0) {
+      if (outside(bad))
+        throw UnstableError(fmt::format("particle {} left the domain at t = {:.6g}", bad, t), bad);
+      throw UnstableError(fmt::format("particle {} has non-positive density at t = {:.6g}", bad, t), bad);
     }
     if (const auto* region = model_->containment.get()) {
-      for (long i = 0; i < y.particles(); ++i) {
-        const std::string what = region->violation(y.x.col(i));
-        if (!what.empty()) throw UnstableError(fmt::format("particle {} {} at t = {:.6g}", i, what, t), i);
-      }
+      const long i = parallel::first_index(n, [&](long k) { return !region->violation(y.x.col(k)).empty(); });
+      if (i >= 0)
+        throw UnstableError(fmt::format("particle {} {} at t = {:.6g}", i, region->violation(y.x.col(i)), t), i);
     }
   }
 
@@ -102,10 +116,10 @@ class SphSystem final : public OdeSystem {
 
  private:
   static void require_finite(const ConstStateView<Dim>& y) {
-    for (long i = 0; i < y.particles(); ++i) {
-      if (!y.v.col(i).allFinite() || !y.x.col(i).allFinite() || !std::isfinite(y.rho[i]))
-        throw UnstableError(fmt::format("particle {} has a non-finite state", i), i);
-    }
+    const long i = parallel::first_index(y.particles(), [&](long k) {
+      return !y.v.col(k).allFinite() || !y.x.col(k).allFinite() || !std::isfinite(y.rho[k]);
+    });
+    if (i >= 0) throw UnstableError(fmt::format("particle {} has a non-finite state", i), i);
   }
 
   std::shared_ptr<const SphModel<Dim>> model_;

@@ -9,6 +9,7 @@
 #include <memory>
 #include <utility>
 
+#include "molsph/core/parallel.hpp"
 #include "molsph/neighbour/neighbour_list.hpp"
 
 namespace molsph {
@@ -23,7 +24,10 @@ class VerletList {
   const NeighbourList& update(const PositionsRef<Dim>& x) {
     if (!valid_for(x)) {
       search_->build(x, radius_ + skin_, list_);
-      built_at_ = x;
+      built_at_.resize(Dim, x.cols());
+      parallel::for_blocks(x.cols(), [&](long begin, long end) {
+        built_at_.middleCols(begin, end - begin) = x.middleCols(begin, end - begin);
+      });
       ++builds_;
     }
     return list_;
@@ -41,9 +45,9 @@ class VerletList {
   [[nodiscard]] bool valid_for(const PositionsRef<Dim>& x) const {
     if (built_at_.cols() != x.cols() || skin_ <= 0.0) return false;
     const double limit2 = 0.25 * skin_ * skin_;
-    for (long i = 0; i < x.cols(); ++i)
-      if (!((x.col(i) - built_at_.col(i)).squaredNorm() <= limit2)) return false;  // NaN too
-    return true;
+    return parallel::first_index(x.cols(), [&](long i) {
+             return !((x.col(i) - built_at_.col(i)).squaredNorm() <= limit2);  // NaN too
+           }) < 0;
   }
 
   std::unique_ptr<NeighbourSearch<Dim>> search_;

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include "molsph/core/parallel.hpp"
 #include "molsph/physics/body_force.hpp"
 
 namespace molsph {
@@ -27,7 +28,9 @@ class Gravity final : public BodyForce<Dim> {
 
   void add(double, const ConstStateView<Dim>&,
            Eigen::Ref<Eigen::Matrix<double, Dim, Eigen::Dynamic>> acceleration) override {
-    acceleration.colwise() += g_;
+    parallel::for_blocks(acceleration.cols(), [&](long begin, long end) {
+      acceleration.middleCols(begin, end - begin).colwise() += g_;
+    });
   }
 
  private:

@@ -19,7 +19,7 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <atomic>
+#include <algorithm>
 #include <limits>
 #include <utility>
 
@@ -71,18 +71,18 @@ class LennardJonesWall final : public BodyForce<Dim> {
     // A fluid particle exactly on a boundary particle meets an infinite force: that state can
     // only come from a blown-up step. Flagged in the loop (no exception may leave an OpenMP
     // region) and reported after it.
-    std::atomic<long> coincident{-1};
-#pragma omp parallel for schedule(static)
+    // The lowest such particle is named, whatever the thread count.
+    long bad = n;
+#pragma omp parallel for schedule(static) reduction(min : bad)
     for (long i = 0; i < n; ++i) {
       Eigen::Matrix<double, Dim, 1> f = Eigen::Matrix<double, Dim, 1>::Zero();
       grid_.for_each_within(y.x.col(i), [&](long, const Eigen::Matrix<double, Dim, 1>& d, double r2) {
         if (r2 > 0.0) f += law_.factor(r2) * d;
-        else coincident.store(i, std::memory_order_relaxed);
+        else bad = std::min(bad, i);
       });
       acceleration.col(i) += f;
     }
-    const long bad = coincident.load();
-    if (bad >= 0)
+    if (bad < n)
       throw UnstableError(fmt::format("fluid particle {} sits on a boundary particle at t = {:.6g}", bad, t), bad);
   }
 
