@@ -37,23 +37,27 @@ def main():
     curves = defaultdict(lambda: ([], [], []))
     with open(out / "front_series.csv") as f:
         for r in csv.DictReader(f):
-            if r.get("settings"):
-                continue  # sensitivity runs are in the tables, not the figures
-            T, Z, eta = curves[(r["formulation"], float(r["dx"]))]
+            st = r.get("settings", "")
+            if st and not st.startswith("--cfl"):
+                continue  # the alpha sensitivity run is in the tables, not the figures
+            T, Z, eta = curves[(r["formulation"], float(r["dx"]), st)]
             T.append(float(r["T"]))
             Z.append(float(r["Z"]))
             eta.append(float(r["eta"]))
     rows = [line for line in open(DATA) if line.strip() and not line.startswith("#")]
     data = [(float(r["T"]), float(r["Z"])) for r in csv.DictReader(rows)]
     forms = sorted({k[0] for k in curves}, key=["standard", "corrected", "standard-corrected"].index)
-    spacings = sorted({k[1] for k in curves}, reverse=True)
+    spacings = sorted({k[1] for k in curves if not k[2]}, reverse=True)
     styles = dict(zip(spacings, [":", "--", "-"]))
 
     fig, axes = plt.subplots(1, len(forms), figsize=(5 * len(forms), 4.2), squeeze=False, sharey=True)
     for ax, form in zip(axes[0], forms):
         for dx in spacings:
-            T, Z, _ = curves[(form, dx)]
+            T, Z, _ = curves[(form, dx, "")]
             ax.plot(T, Z, styles[dx], color="C0", lw=1.3, label=f"SPH dx = {dx:g} m ({int(round(1 / dx))} per L)")
+        for (f, dx, st), (T, Z, _) in sorted(curves.items()):
+            if f == form and st:  # the corrected formulations at a step inside their limit
+                ax.plot(T, Z, styles.get(dx, "-"), color="C3", lw=1.1, label=f"dx = {dx:g} m, {st.lstrip('-').replace('=', ' ')}")
         ax.plot(*zip(*data), "ks", ms=4, mfc="none", label="Martin & Moyce (1952)")
         ax.axhline(4.0, color="0.6", lw=0.8)
         ax.text(4.45, 4.05, "far wall", color="0.4", fontsize=8, ha="right")
@@ -70,7 +74,7 @@ def main():
     fig, axes = plt.subplots(1, len(forms), figsize=(5 * len(forms), 4.2), squeeze=False, sharey=True)
     for ax, form in zip(axes[0], forms):
         for dx in spacings:
-            T, _, eta = curves[(form, dx)]
+            T, _, eta = curves[(form, dx, "")]
             ax.plot(T, eta, styles[dx], color="C1", lw=1.3, label=f"dx = {dx:g} m")
         ax.set_xlabel(r"$T = t\,\sqrt{2g/L}$")
         ax.set_title(form)

@@ -83,18 +83,30 @@ def interpolate(ts, zs, t):
     return float("nan")
 
 
-def run_case(molsph, out, formulation, dx, t_end, prefix=(), settings=()):
-    folder = out / "runs" / (f"{formulation}_dx{dx:g}" + "".join(f"_{s}" for s in settings))
-    if folder.exists():
-        shutil.rmtree(folder)
+def run_case(molsph, out, formulation, dx, t_end, prefix=(), settings=(), reuse=False):
+    """One run. A setting "KEY=VALUE" is passed as --set KEY=VALUE, "--flag=VALUE" as --flag VALUE.
+    reuse: keep a finished run whose summary.json records the same command line (the binary's
+    commit is checked too), instead of running it again."""
+    folder = out / "runs" / (f"{formulation}_dx{dx:g}" + "".join(f"_{s.lstrip('-')}" for s in settings))
     cmd = [*prefix, molsph, "run", "dam-break", "--formulation", formulation, "--set", f"dx={dx:g}",
            "--output", str(folder), "--vtk", "off", "--quiet"]
     for s in settings:
-        cmd += ["--set", s]
+        cmd += s.split("=", 1) if s.startswith("--") else ["--set", s]
     if t_end is not None:
         cmd += ["--t-end", f"{t_end:.17g}"]
     # Output every Delta T = 0.05: the front is interpolated between outputs.
     cmd += ["--output-every", f"{0.05 / SQRT_2G_OVER_L:.17g}"]
+    if reuse and (folder / "summary.json").exists():
+        old = json.load(open(folder / "summary.json"))
+        argv = " ".join(["molsph", *cmd[len(prefix) + 1:]])
+        version = subprocess.run([molsph, "--version"], capture_output=True, text=True).stdout
+        if old.get("command_line") == argv and old.get("git_commit", "?") in version and old.get("status") != "interrupted":
+            print(f"  {formulation:20s} dx={dx:<6g} {' '.join(settings):12s} reused ({old.get('status')})", flush=True)
+            return {"folder": folder, "summary": old, "series": read_series(folder / "series.csv"), "crashed": False,
+                    "returncode": 0 if old.get("status") == "ok" else 1,
+                    "seconds": float(old.get("wall_seconds", math.nan)), "cpu_seconds": math.nan}
+    if folder.exists():
+        shutil.rmtree(folder)
     start = time.time()
     cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     proc = subprocess.run(cmd, capture_output=True, text=True)
@@ -153,6 +165,8 @@ def main():
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--out", default=str(HERE / "out"))
     ap.add_argument("--molsph", default=os.environ.get("MOLSPH", str(ROOT / "build" / "release" / "molsph")))
+    ap.add_argument("--reuse", action="store_true",
+                    help="keep finished runs with the same command line and binary commit (add cases cheaply)")
     args = ap.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -175,10 +189,19 @@ def main():
                 # The default case doubles as the performance measurement: sampled at 499 Hz in
                 # user space (perf's overhead at this rate is well under 1 %).
                 prefix = ("perf", "record", "-q", "-F", "499", "--all-user", "-o", str(out / "perf.data"), "--")
-            runs[(f, dx, "")] = run_case(molsph, out, f, dx, t_end, prefix)
+            runs[(f, dx, "")] = run_case(molsph, out, f, dx, t_end, prefix, reuse=args.reuse and not prefix)
     # Sensitivity of the front to the scene's choice alpha = 0.1: the default case at the paper's 0.01.
     if not args.quick:
-        runs[("standard", 0.02, "alpha=0.01")] = run_case(molsph, out, "standard", 0.02, t_end, (), ("alpha=0.01",))
+        runs[("standard", 0.02, "alpha=0.01")] = run_case(molsph, out, "standard", 0.02, t_end, (), ("alpha=0.01",),
+                                                          reuse=args.reuse)
+        # The corrected formulations at a step inside their stability limit: experiment 07 puts
+        # modified Euler's largest stable CFL number on this scene at 0.19 (corrected) and 0.31
+        # (standard-corrected), below the default 0.3 (paper/stability.md).
+        for f in forms:
+            if f == "standard":
+                continue
+            for dx in (0.04, 0.02):
+                runs[(f, dx, "--cfl=0.1")] = run_case(molsph, out, f, dx, t_end, (), ("--cfl=0.1",), reuse=args.reuse)
 
     deviation, series_rows, stability, convergence = [], [], [], []
     for (f, dx, settings), r in runs.items():
