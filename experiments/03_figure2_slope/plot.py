@@ -90,14 +90,16 @@ def main():
     quick = (out / "mode").exists() and (out / "mode").read_text().strip() == "quick"
     times = TIMES_QUICK if quick else TIMES_FULL
     with open(out / "runs.csv") as f:
-        runs = {r["formulation"]: r for r in csv.DictReader(f)}
-    forms = sorted(runs, key=lambda n: ORDER.index(n) if n in ORDER else len(ORDER))
+        runs = {r.get("label") or r["formulation"]: r for r in csv.DictReader(f)}
+    # one row per run: the formulations in the paper's order, each followed by its CFL-0.1 run
+    forms = sorted(runs, key=lambda n: (ORDER.index(runs[n]["formulation"]) if runs[n]["formulation"] in ORDER
+                                        else len(ORDER), n))
 
     fig, axes = plt.subplots(len(forms), len(times), figsize=(2.2 * len(times) + 1.0, 2.3 * len(forms) + 0.6),
                              squeeze=False, layout="constrained")
     sc = None
     for k, f in enumerate(forms):
-        run = out / "runs" / f
+        run = out / "runs" / (runs[f].get("folder") or f)
         t_reached = float(runs[f]["T_reached"]) / SQRT_2G_OVER_L
         sc = draw_row(axes[k], run, t_reached, runs[f]["status"], times, f) or sc
         single, ax1 = plt.subplots(1, len(times), figsize=(2.2 * len(times) + 1.0, 2.6), squeeze=False,
@@ -105,7 +107,7 @@ def main():
         s1 = draw_row(ax1[0], run, t_reached, runs[f]["status"], times, f)
         if s1 is not None:
             single.colorbar(s1, ax=ax1[0].tolist(), shrink=0.8, label="speed [m/s]")
-        single.savefig(out / f"figure2_{f}.png", dpi=150)
+        single.savefig(out / f"figure2_{runs[f].get('folder') or f}.png", dpi=150)
         plt.close(single)
     if sc is not None:
         fig.colorbar(sc, ax=axes.ravel().tolist(), shrink=0.6, label="speed [m/s]")
@@ -114,7 +116,7 @@ def main():
 
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.8))
     for k, f in enumerate(forms):
-        with open(out / "runs" / f / "series.csv") as fs:
+        with open(out / "runs" / (runs[f].get("folder") or f) / "series.csv") as fs:
             rows = list(csv.DictReader(fs))
         T = [float(r["T"]) for r in rows]
         a1.plot(T, [float(r["runup"]) for r in rows], color=f"C{k}", label=f)
