@@ -8,8 +8,7 @@
 
 namespace molsph {
 
-void FixedStepIntegrator::initialize(OdeSystem& system, double t0, N_Vector y0,
-                                     const StepControl& control) {
+void FixedStepIntegrator::bind(OdeSystem& system, double t0, N_Vector y0, const StepControl& control) {
   if (control.mode == StepControl::Mode::adaptive)
     throw InputError(fmt::format("integrator '{}' has no error estimate: give --dt or --cfl, not --rtol", name()));
   system_ = &system;
@@ -17,19 +16,18 @@ void FixedStepIntegrator::initialize(OdeSystem& system, double t0, N_Vector y0,
   n_ = system.size();
   t_ = t0;
   control_ = control;
+}
+
+void FixedStepIntegrator::initialize(OdeSystem& system, double t0, N_Vector y0,
+                                     const StepControl& control) {
+  bind(system, t0, y0, control);
   stats_ = {};
   setup();
 }
 
 void FixedStepIntegrator::resume(OdeSystem& system, double t0, N_Vector y0, const StepControl& control,
                                  const IntegratorState& saved) {
-  if (control.mode == StepControl::Mode::adaptive)
-    throw InputError(fmt::format("integrator '{}' has no error estimate: give --dt or --cfl, not --rtol", name()));
-  system_ = &system;
-  y_ = N_VGetArrayPointer_Serial(y0);
-  n_ = system.size();
-  t_ = t0;
-  control_ = control;
+  bind(system, t0, y0, control);
   stats_ = saved.stats;
   restore(saved.vectors);
 }

@@ -44,6 +44,10 @@ class FixedStepIntegrator : public Integrator {
   double t_ = 0.0;
   StepControl control_;
   IntegratorStats stats_;
+
+ private:
+  /// What initialize() and resume() share: refuses adaptive control, binds the system and y0.
+  void bind(OdeSystem& system, double t0, N_Vector y0, const StepControl& control);
 };
 
 }  // namespace molsph
