@@ -30,6 +30,7 @@
 #include "molsph/neighbour/cell_list.hpp"
 #include "molsph/scene/dam_break.hpp"
 #include "molsph/scene/elliptical_drop.hpp"
+#include "../support/scene_system.hpp"
 
 namespace bdata = boost::unit_test::data;
 using namespace molsph;
@@ -74,16 +75,12 @@ Outcome run(const std::string& formulation, const std::string& integrator, bool 
   } else {
     s = drop_setup(formulation, p);
   }
-  const double support = 2.0 * s.model->h;
-  SphSystem<2> sys(s.model, make_formulation<2>(formulation, "cubic-spline", *s.model),
-                   make_neighbour_search<2>("cell-list"), support, 0.1 * support);
-  for (auto& f : s.forces) sys.add_body_force(std::move(f));
+  const auto system = test::system_of(s, formulation, 0.1, true);
+  SphSystem<2>& sys = *system;
   SundialsContext ctx;
   SerialVector y(sys.size(), ctx);
   StateView<2> v(sys.layout(), y.data());
-  v.v = s.v;
-  v.x = s.x;
-  v.rho = s.rho;
+  test::set_initial_state(s, v);
   StepControl c;
   c.min_dt = 1e-12;
   if (adaptive) {
@@ -170,14 +167,11 @@ BOOST_AUTO_TEST_CASE(cell_list_is_the_same_for_any_thread_count) {
 BOOST_AUTO_TEST_CASE(step_rule_and_state_checks_are_the_same_for_any_thread_count) {
   ParameterSet p;
   SceneSetup s = drop_setup("standard", p);
-  const double support = 2.0 * s.model->h;
-  SphSystem<2> sys(s.model, make_formulation<2>("standard", "cubic-spline", *s.model),
-                   make_neighbour_search<2>("cell-list"), support, 0.1 * support);
+  const auto system = test::system_of(s, "standard", 0.1, false);
+  SphSystem<2>& sys = *system;
   std::vector<double> y(static_cast<std::size_t>(sys.size())), f(y.size());
   StateView<2> v(sys.layout(), y.data());
-  v.v = s.v;
-  v.x = s.x;
-  v.rho = s.rho;
+  test::set_initial_state(s, v);
   sys.rhs(0.0, y.data(), f.data());
   auto dt_with = [&](int threads) {
     set_threads(threads);

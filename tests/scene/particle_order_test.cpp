@@ -23,6 +23,7 @@
 #include "molsph/scene/dam_break.hpp"
 #include "molsph/scene/elliptical_drop.hpp"
 #include "molsph/scene/particle_order.hpp"
+#include "../support/scene_system.hpp"
 
 using namespace molsph;
 namespace fs = std::filesystem;
@@ -67,16 +68,11 @@ SceneSetup dam_setup(const std::string& formulation) {
 
 /// dy/dt of the scene's initial state (fresh search, the scene's body forces).
 std::vector<double> rhs_of(SceneSetup& s, const std::string& formulation) {
-  const double support = 2.0 * s.model->h;
-  SphSystem<2> sys(s.model, make_formulation<2>(formulation, "cubic-spline", *s.model),
-                   make_neighbour_search<2>("cell-list"), support, 0.0);
-  for (auto& f : s.forces) sys.add_body_force(std::move(f));
-  s.forces.clear();
+  const auto system = test::system_of(s, formulation, 0.0, true);
+  SphSystem<2>& sys = *system;
   std::vector<double> y(static_cast<std::size_t>(sys.size())), f(y.size());
   StateView<2> v(sys.layout(), y.data());
-  v.v = s.v;
-  v.x = s.x;
-  v.rho = s.rho;
+  test::set_initial_state(s, v);
   sys.rhs(0.0, y.data(), f.data());
   return f;
 }
@@ -193,15 +189,12 @@ BOOST_AUTO_TEST_CASE(drop_semi_axes_agree_after_a_run) {
   auto semi_axes = [](bool reorder) {
     SceneSetup s = drop_setup("standard", 2000);
     if (reorder) permute_particles(s, locality_permutation(s.x, s.model->h, ParticleOrder::hilbert));
-    const double support = 2.0 * s.model->h;
-    SphSystem<2> sys(s.model, make_formulation<2>("standard", "cubic-spline", *s.model),
-                     make_neighbour_search<2>("cell-list"), support, 0.1 * support);
+    const auto system = test::system_of(s, "standard", 0.1, false);
+    SphSystem<2>& sys = *system;
     SundialsContext ctx;
     SerialVector y(sys.size(), ctx);
     StateView<2> v(sys.layout(), y.data());
-    v.v = s.v;
-    v.x = s.x;
-    v.rho = s.rho;
+    test::set_initial_state(s, v);
     auto integrator = make_integrator("modified-euler");
     StepControl c;
     c.mode = StepControl::Mode::fixed;
