@@ -260,7 +260,8 @@ RunCost measure_run(SceneSetup& s, const std::string& formulation, const std::st
   double c1 = 0;
   long evals1 = 0, builds1 = 0;
   std::vector<double> team1, team2;
-  integrator->set_step_observer([&](double, const IntegratorStats& st) {
+  integrator->set_step_observer([&](const AcceptedStep& step) {
+    const IntegratorStats& st = step.stats;
     if (st.steps == 1) {
       team1 = team_cpu_seconds();
       t1 = Clock::now();

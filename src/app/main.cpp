@@ -1,8 +1,9 @@
 // molsph: the command-line front end. Parses flags into RunOptions and hands them to the
 // driver; every listing is generated from the registries of scenes, formulations, integrators
 // and kernels. Exit status: 0 ok, 1 unstable or failed run, 2 bad input (a refused checkpoint
-// too), 128 + N when interrupted by signal N (SIGINT, SIGTERM) after writing every output and a
-// checkpoint.
+// too), 3 when stopped by --max-wall-seconds and 128 + N when interrupted by signal N (SIGINT,
+// SIGTERM), both after writing every output and a checkpoint. A blown-up run (driver/runaway_guard.hpp)
+// is unstable: exit 1.
 #include <algorithm>
 #include <cstdio>
 #include <exception>
@@ -31,7 +32,8 @@ usage:
   molsph list                      scenes, formulations, integrators, kernels
   molsph run SCENE [options]       run a scene
   molsph run SCENE --help          the scene's --set keys with defaults and meaning
-  molsph resume DIR [--quiet]      continue the run in DIR from DIR/checkpoint to its t_end
+  molsph resume DIR [--quiet] [--max-wall-seconds S]
+                                   continue the run in DIR from DIR/checkpoint to its t_end
   molsph --version
 
 run options:
@@ -61,6 +63,8 @@ run options:
   --vtk on|off           ParaView output: DIR/particles.pvd + DIR/vtk/*.vtp (default on)
   --checkpoint-every DT  write DIR/checkpoint every DT of simulated time, s (default: only when
                          SIGINT or SIGTERM end the run, which always write one)
+  --max-wall-seconds S   stop after S s of wall time with status interrupted, a checkpoint and
+                         exit 3 (resume continues; 'resume DIR --max-wall-seconds S' sets a new one)
   --quiet                no progress output
 
 checkpoints and resume:
@@ -73,6 +77,12 @@ checkpoints and resume:
   the result agrees with an uninterrupted run within the tolerance, not bit for bit. A
   missing, truncated or corrupt checkpoint, or one of another format, molsph version or commit,
   scene or run, is refused (exit 2).
+
+runaway guard (blown-up runs end unstable, exit 1, instead of computing noise):
+  after every accepted step: the scene's total energy above its initial value by more than
+  energy_growth_limit (default 0.5) of the scene's energy scale (drop: initial total energy;
+  dam breaks: initial potential energy), or a step below step_crawl_fraction (default 1e-3) of
+  the run's median step. The keys are --set keys of every scene; --set runaway_guard=off.
 )";
 
 std::string next_value(const std::vector<std::string>& args, std::size_t& k) {
@@ -144,6 +154,12 @@ void print_list() {
   fmt::print("\nneighbour searches:\n  cell-list\n  nanoflann\n  brute-force\n");
 }
 
+/// The exit-status contract of the file header.
+int exit_status(const RunResult& r) {
+  if (r.status == "interrupted") return r.signal ? 128 + r.signal : 3;
+  return r.status == "ok" ? 0 : 1;
+}
+
 int run_command(const std::vector<std::string>& raw_args, const std::string& command_line) {
   const std::vector<std::string> args = expand_config(raw_args);
   if (args.size() < 2 || args[1].starts_with("-")) {
@@ -194,6 +210,7 @@ int run_command(const std::vector<std::string>& raw_args, const std::string& com
       if (v != "on" && v != "off") throw InputError(fmt::format("--vtk must be on or off, got '{}'", v));
       o.vtk = v == "on";
     } else if (a == "--checkpoint-every") o.checkpoint_every = positive(a, next_value(args, k));
+    else if (a == "--max-wall-seconds") o.max_wall_seconds = positive(a, next_value(args, k));
     else if (a == "--quiet") o.quiet = true;
     else throw InputError(fmt::format("unknown option '{}' (see 'molsph run --help')", a));
   }
@@ -215,28 +232,30 @@ int run_command(const std::vector<std::string>& raw_args, const std::string& com
   const RunResult r = run_simulation(o);
   fmt::print("{}: {} at t = {:.6g} s; outputs in {}\n", r.status, o.scene, r.t_reached, o.output.string());
   if (!r.message.empty()) fmt::print(stderr, "molsph: {}\n", r.message);
-  if (r.status == "interrupted") return 128 + r.signal;
-  return r.status == "ok" ? 0 : 1;
+  return exit_status(r);
 }
 
 /// `resume DIR [--quiet]`: continues the run in DIR from DIR/checkpoint.
 int resume_command(const std::vector<std::string>& args) {
   std::string dir;
   bool quiet = false;
+  std::optional<double> max_wall;
   for (std::size_t k = 1; k < args.size(); ++k) {
     if (args[k] == "--quiet") quiet = true;
+    else if (args[k] == "--max-wall-seconds") max_wall = positive(args[k], next_value(args, k));
     else if (args[k] == "--help" || args[k] == "-h") {
       fmt::print("{}", kUsage);
       return 0;
     } else if (!args[k].starts_with("-") && dir.empty()) dir = args[k];
-    else throw InputError(fmt::format("unknown option '{}' for resume (usage: molsph resume DIR [--quiet])", args[k]));
+    else
+      throw InputError(fmt::format(
+          "unknown option '{}' for resume (usage: molsph resume DIR [--quiet] [--max-wall-seconds S])", args[k]));
   }
   if (dir.empty()) throw InputError("resume needs the run's output folder: molsph resume DIR");
-  const RunResult r = resume_simulation(dir, quiet);
+  const RunResult r = resume_simulation(dir, quiet, max_wall);
   fmt::print("{}: resumed run at t = {:.6g} s; outputs in {}\n", r.status, r.t_reached, dir);
   if (!r.message.empty()) fmt::print(stderr, "molsph: {}\n", r.message);
-  if (r.status == "interrupted") return 128 + r.signal;
-  return r.status == "ok" ? 0 : 1;
+  return exit_status(r);
 }
 
 }  // namespace

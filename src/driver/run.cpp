@@ -24,6 +24,7 @@
 #include "molsph/core/sundials_handles.hpp"
 #include "molsph/driver/interrupt.hpp"
 #include "molsph/driver/progress.hpp"
+#include "molsph/driver/runaway_guard.hpp"
 #include "molsph/formulation/registry.hpp"
 #include "molsph/integrator/registry.hpp"
 #include "molsph/io/atomic_file.hpp"
@@ -46,6 +47,7 @@ ParameterSet resolve_parameters(const Scene& scene, const std::string& formulati
   declare_formulation_parameters(formulation, params);
   scene.declare_parameters(params);
   declare_particle_order(params);
+  declare_runaway_parameters(params);
   for (const auto& a : assignments) params.set_assignment(a);
   return params;
 }
@@ -92,6 +94,7 @@ std::string resolved_config(const RunOptions& o, const std::string& scene, const
                      scene, o.formulation, o.integrator, o.kernel, o.neighbour_search, o.neighbour_skin, t_end,
                      output_every, o.threads, step.min_dt, step.max_steps, o.vtk ? "true" : "false");
   if (o.checkpoint_every) out += fmt::format("checkpoint_every = {}\n", *o.checkpoint_every);
+  if (o.max_wall_seconds) out += fmt::format("max_wall_seconds = {}\n", *o.max_wall_seconds);
   switch (step.mode) {
     case StepControl::Mode::fixed: out += fmt::format("dt = {}\n", step.dt); break;
     case StepControl::Mode::cfl: out += fmt::format("cfl = {}\n", step.cfl); break;
@@ -121,7 +124,8 @@ std::vector<std::pair<std::string, std::string>> encode_options(const RunOptions
       {"initial_dt", num(s.initial_dt)}, {"controller", fmt::format("{}", s.controller)}, {"min_dt", num(s.min_dt)},
       {"max_steps", fmt::format("{}", s.max_steps)}, {"t_end", num(t_end)}, {"output_every", num(output_every)},
       {"threads", fmt::format("{}", o.threads)}, {"vtk", o.vtk ? "on" : "off"},
-      {"checkpoint_every", o.checkpoint_every ? num(*o.checkpoint_every) : ""}, {"command_line", o.command_line}};
+      {"checkpoint_every", o.checkpoint_every ? num(*o.checkpoint_every) : ""},
+      {"max_wall_seconds", o.max_wall_seconds ? num(*o.max_wall_seconds) : ""}, {"command_line", o.command_line}};
   for (const auto& p : params.all()) out.emplace_back("set", p.key + "=" + p.value);
   return out;
 }
@@ -161,6 +165,7 @@ RunOptions decode_options(const Checkpoint& c, const std::string& source) {
     else if (k == "threads") o.threads = static_cast<int>(num(k, v));
     else if (k == "vtk") o.vtk = v == "on";
     else if (k == "checkpoint_every") { if (!v.empty()) o.checkpoint_every = num(k, v); }
+    else if (k == "max_wall_seconds") { if (!v.empty()) o.max_wall_seconds = num(k, v); }
     else if (k == "command_line") o.command_line = v;
     else if (k == "set") o.assignments.push_back(v);
     else throw InputError(fmt::format("checkpoint '{}' has an unknown option '{}'", source, k));
@@ -201,6 +206,8 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
   if (o.checkpoint_every && !(std::isfinite(*o.checkpoint_every) && *o.checkpoint_every > 0.0))
     throw InputError(fmt::format("--checkpoint-every must be a positive number of simulated seconds, got {}",
                                  *o.checkpoint_every));
+  if (o.max_wall_seconds && !(std::isfinite(*o.max_wall_seconds) && *o.max_wall_seconds > 0.0))
+    throw InputError(fmt::format("--max-wall-seconds must be a positive number of seconds, got {}", *o.max_wall_seconds));
 #ifdef MOLSPH_HAVE_OPENMP
   omp_set_num_threads(o.threads);
 #endif
@@ -240,6 +247,8 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
     s.x = setup.x;
     s.rho = setup.rho;
   }
+  // E(0) and the energy scale from the scene's initial state, also when resuming.
+  RunawayGuard guard(runaway_limits(params), *setup.diagnostics, ConstStateView<D>(system.layout(), y.data()));
   if (from) {
     if (from->particles != n || static_cast<long>(from->state.size()) != system.size())
       throw InputError(fmt::format("checkpoint '{}' holds {} particles; its configuration builds {}",
@@ -262,7 +271,10 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
   SceneDiagnostics& diag = *setup.diagnostics;
   // ParaView files, fluid and setup.boundary particles; a resumed run keeps those written before.
   VtkWriter vtk(o.output, o.vtk, from ? from->vtk_files : std::vector<std::pair<double, std::string>>{});
-  if (from) diag.restore_running_state(from->diagnostics);
+  if (from) {
+    diag.restore_running_state(from->diagnostics);
+    guard.restore_running_state(from->runaway_guard, checkpoint_path.string());
+  }
   std::vector<std::string> columns = {"t"};
   for (const auto& c : diag.columns()) columns.push_back(c);
   for (const auto& c : system.formulation().counter_names()) columns.push_back(c);
@@ -304,6 +316,10 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
     if (from) j.add("resumed_at", from->t);
     if (failed_particle >= 0) j.add("failed_particle", failed_particle);  // the scene's id
     if (std::isfinite(t_failed)) j.add("t_failed", t_failed);
+    if (guard.limits().enabled)
+      j.add("largest_energy_rise", guard.largest_energy_rise())
+          .add("energy_scale", guard.scale().value)
+          .add("smallest_step_ratio", guard.smallest_step_ratio());
     for (const auto& [k, v] : diag.summary()) j.add(k, v);
     j.add("step_control", step_control_text(step))
         .add("last_dt", st.last_dt)
@@ -364,6 +380,7 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
     c.integrator_state = integrator->save_state();
     c.state.assign(y.data(), y.data() + system.size());
     c.diagnostics = diag.running_state();
+    c.runaway_guard = guard.running_state();
     c.vtk_files = vtk.written();
     c.series = series;
     c.config = config_text;
@@ -386,9 +403,14 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
   double next_checkpoint = o.checkpoint_every ? every * (std::floor(t_start / every) + 1.0) : every;
   long k_current = 0;          // the output the integrator is advancing to
   bool checkpoint_due = false;  // a checkpoint time was passed on the step that reached the output
-  integrator->set_step_observer([&](double t, const IntegratorStats& st) {
-    progress.update(t, st);
+  const double max_wall = o.max_wall_seconds.value_or(std::numeric_limits<double>::infinity());
+  integrator->set_step_observer([&](const AcceptedStep& accepted) {
+    const double t = accepted.t;
+    progress.update(t, accepted.stats);
+    guard.check(accepted, ConstStateView<D>(system.layout(), accepted.y));
     if (const int sig = InterruptGuard::received()) throw Interrupted{sig};
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count() > max_wall)
+      throw Interrupted{0};
     if (t >= next_checkpoint) {
       next_checkpoint = every * (std::floor(t / every) + 1.0);
       // On an output time, after its row is recorded (the diagnostics must have measured it).
@@ -431,8 +453,12 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
       record(t);
       write_checkpoint_now(k_current + 1);
     }
-    result.message = fmt::format("interrupted by signal {} at t = {:.6g} s; continue with: molsph resume {}",
-                                 i.signal, t, o.output.string());
+    result.message =
+        i.signal ? fmt::format("interrupted by signal {} at t = {:.6g} s; continue with: molsph resume {}", i.signal,
+                               t, o.output.string())
+                 : fmt::format("stopped at the --max-wall-seconds limit of {:g} s at t = {:.6g} s; continue with: "
+                               "molsph resume {}",
+                               max_wall, t, o.output.string());
   } catch (const UnstableError& e) {
     result.status = "unstable";
     result.message = e.what();
@@ -459,7 +485,7 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
 
 RunResult run_simulation(const RunOptions& o) { return run_or_resume(o, nullptr); }
 
-RunResult resume_simulation(const std::filesystem::path& folder, bool quiet) {
+RunResult resume_simulation(const std::filesystem::path& folder, bool quiet, std::optional<double> max_wall_seconds) {
   const auto path = folder / "checkpoint";
   const Checkpoint c = read_checkpoint(path);
   if (c.molsph_version != MOLSPH_VERSION || c.git_commit != MOLSPH_GIT_COMMIT)
@@ -484,6 +510,7 @@ RunResult resume_simulation(const std::filesystem::path& folder, bool quiet) {
                                  path.string(), c.scene, o.scene));
   o.output = folder;
   o.quiet = quiet;
+  if (max_wall_seconds) o.max_wall_seconds = max_wall_seconds;
   return run_or_resume(o, &c);
 }
 

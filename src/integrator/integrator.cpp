@@ -15,7 +15,7 @@ void Integrator::accept_step(const OdeSystem& system, double t, const double* y,
                                     s.last_dt, t, control.min_dt));
   if (s.steps > control.max_steps)
     throw UnstableError(fmt::format("more than {} steps before t = {:.6g} s", control.max_steps, t_out));
-  if (observer_) observer_(t, s);
+  if (observer_) observer_(AcceptedStep{t, y, s, t >= t_out});
 }
 
 }  // namespace molsph

@@ -126,6 +126,7 @@ std::string encode_checkpoint(const Checkpoint& c) {
   for (const auto& v : c.integrator_state.vectors) p.vec(v);
   p.vec(c.state);
   p.vec(c.diagnostics);
+  p.vec(c.runaway_guard);
   p.u64(c.vtk_files.size());
   for (const auto& [t, file] : c.vtk_files) {
     p.f64(t);
@@ -194,6 +195,7 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& source) 
   for (auto& v : c.integrator_state.vectors) v = r.vec("integrator vector");
   c.state = r.vec("state");
   c.diagnostics = r.vec("diagnostics");
+  c.runaway_guard = r.vec("runaway guard");
   c.vtk_files.resize(r.count("vtk files", 16));
   for (auto& [t, file] : c.vtk_files) {
     t = r.f64("vtk time");

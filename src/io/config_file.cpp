@@ -29,7 +29,7 @@ const std::vector<std::string>& config_run_keys() {
   static const std::vector<std::string> keys = {
       "formulation", "integrator", "kernel", "neighbours", "skin", "dt", "cfl", "rtol", "atol", "atol-v",
       "atol-x", "atol-rho", "max-dt", "initial-dt", "controller", "min-dt", "max-steps", "t-end",
-      "output-every", "threads", "vtk", "checkpoint-every"};
+      "output-every", "threads", "vtk", "checkpoint-every", "max-wall-seconds"};
   return keys;
 }
 

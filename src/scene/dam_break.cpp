@@ -161,13 +161,6 @@ std::string TankContainment::violation(const Eigen::Matrix<double, kSceneDim, 1>
   return {};
 }
 
-double tait_internal_energy(const TaitEos& e, double rho) {
-  // d e / d rho = p / rho^2 with p = B ((rho/rho0)^gamma - 1) + p_b, integrated from rho0.
-  const double g = e.gamma, r0 = e.rho0;
-  return e.B * (std::pow(rho / r0, g - 1.0) / ((g - 1.0) * r0) + 1.0 / rho - g / ((g - 1.0) * r0)) +
-         e.p_background * (1.0 / r0 - 1.0 / rho);
-}
-
 // ---- diagnostics -------------------------------------------------------------------------------
 
 DamBreakDiagnostics::DamBreakDiagnostics(const DamBreakGeometry& geometry, double gravity,
@@ -175,6 +168,27 @@ DamBreakDiagnostics::DamBreakDiagnostics(const DamBreakGeometry& geometry, doubl
                                          LennardJonesLaw law)
     : g_(geometry), gravity_(gravity), model_(std::move(model)), wall_(boundary, law),
       boundary_count_(boundary.cols()) {}
+
+double DamBreakDiagnostics::mechanical_energy(const ConstStateView<kSceneDim>& y) const {
+  const auto& m = model_->mass;
+  double e = 0.0;
+  for (long i = 0; i < y.particles(); ++i) e += m[i] * (0.5 * y.v.col(i).squaredNorm() + gravity_ * y.x(1, i));
+  return e;
+}
+
+double DamBreakDiagnostics::stored_energy(const ConstStateView<kSceneDim>& y) const {
+  const auto& m = model_->mass;
+  double e = 0.0;
+  for (long i = 0; i < y.particles(); ++i) e += m[i] * model_->eos.internal_energy(y.rho[i]);
+  return e + wall_.potential_energy(y, m);
+}
+
+EnergyScale DamBreakDiagnostics::energy_scale(const ConstStateView<kSceneDim>& y0) const {
+  const auto& m = model_->mass;
+  double pe = 0.0;
+  for (long i = 0; i < y0.particles(); ++i) pe += m[i] * gravity_ * y0.x(1, i);
+  return {pe, "the initial potential energy"};
+}
 
 std::vector<std::string> DamBreakDiagnostics::columns() const {
   std::vector<std::string> c = {"T", "front", "Z", "column_height", "eta", "kinetic_energy", "potential_energy",
@@ -195,7 +209,7 @@ std::vector<double> DamBreakDiagnostics::measure(double t, const ConstStateView<
     if (g_.slope && g_.slope_distance(xi, yi) < dx) runup = std::max(runup, yi);
     ke += 0.5 * m[i] * y.v.col(i).squaredNorm();
     pe += m[i] * gravity_ * yi;
-    ie += m[i] * tait_internal_energy(model_->eos, y.rho[i]);
+    ie += m[i] * model_->eos.internal_energy(y.rho[i]);
     switch (tank_place(g_, xi, yi)) {
       case TankPlace::penetrated: ++penetrated; break;
       case TankPlace::escaped: ++escaped; break;

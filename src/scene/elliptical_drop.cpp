@@ -43,6 +43,21 @@ class DropDiagnostics final : public SceneDiagnostics {
     ymax0_ = x.row(1).cwiseAbs().maxCoeff();
   }
 
+  // Kinetic + internal: the drop has no body force, so this is what a barotropic SPH drop
+  // conserves up to the artificial viscosity's dissipation.
+  [[nodiscard]] double mechanical_energy(const ConstStateView<kSceneDim>& y) const override {
+    return 0.5 * (y.v.colwise().squaredNorm() * model_->mass)(0);
+  }
+  [[nodiscard]] double stored_energy(const ConstStateView<kSceneDim>& y) const override {
+    double e = 0.0;
+    for (long i = 0; i < y.particles(); ++i) e += model_->mass[i] * model_->eos.internal_energy(y.rho[i]);
+    return e;
+  }
+
+  [[nodiscard]] EnergyScale energy_scale(const ConstStateView<kSceneDim>& y0) const override {
+    return {mechanical_energy(y0) + stored_energy(y0), "the initial total energy"};
+  }
+
   [[nodiscard]] std::vector<std::string> columns() const override {
     return {"a", "b", "ab", "a_exact", "b_exact", "a_extent", "b_extent", "kinetic_energy", "a_error", "ab_error"};
   }

@@ -45,6 +45,9 @@ struct RunOptions {
   bool quiet = false;
   bool vtk = true;  // --vtk on|off: DIR/particles.pvd + DIR/vtk/*.vtp at every output
   std::optional<double> checkpoint_every;  // --checkpoint-every DT, simulated seconds
+  // --max-wall-seconds S: past S s of this invocation's wall time the run stops `interrupted`
+  // with a checkpoint (exit 3), resumable like a signalled run.
+  std::optional<double> max_wall_seconds;
   std::string command_line;
 };
 
@@ -52,7 +55,7 @@ struct RunResult {
   std::string status;  // "ok", "unstable", "error", "interrupted"
   std::string message;
   double t_reached = 0.0;
-  int signal = 0;      // the signal that interrupted the run, if any
+  int signal = 0;      // the signal that interrupted the run; 0 when --max-wall-seconds did
   std::filesystem::path checkpoint;  // the checkpoint this run left, if any
 };
 
@@ -63,7 +66,9 @@ RunResult run_simulation(const RunOptions& options);
 /// there. Throws InputError, before anything is written, for a missing or refused checkpoint:
 /// truncated, corrupt, another format, molsph version or commit, or another run's (scene or
 /// configuration other than folder/config.toml's).
-RunResult resume_simulation(const std::filesystem::path& folder, bool quiet = false);
+/// `max_wall_seconds`, when given, replaces the run's own limit for this invocation.
+RunResult resume_simulation(const std::filesystem::path& folder, bool quiet = false,
+                            std::optional<double> max_wall_seconds = std::nullopt);
 
 /// The parameter set a run would resolve (scene keys + formulation keys), for --help.
 std::string scene_help(const std::string& scene, const std::string& formulation);

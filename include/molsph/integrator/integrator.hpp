@@ -53,11 +53,19 @@ struct IntegratorState {
   std::vector<std::vector<double>> vectors;
 };
 
+/// What the observer of an accepted (and checked) step is told.
+struct AcceptedStep {
+  double t;                      // the time reached
+  const double* y;               // the state at t, in the system's layout (core/state_layout.hpp)
+  const IntegratorStats& stats;  // stats.last_dt is this step's size
+  bool ends_on_output;           // the step ended on the requested output time (it may have been shortened to)
+};
+
 class Integrator {
  public:
-  /// Called after every accepted (and checked) step with the time reached. It may throw to end
-  /// the run there (the driver's interrupt handling does); the state is then valid at t.
-  using StepObserver = std::function<void(double t, const IntegratorStats& stats)>;
+  /// Called after every accepted (and checked) step. It may throw to end the run there (the
+  /// driver's interrupt handling and runaway guard do); the state is then valid at step.t.
+  using StepObserver = std::function<void(const AcceptedStep& step)>;
 
   virtual ~Integrator() = default;
   void set_step_observer(StepObserver observer) { observer_ = std::move(observer); }

@@ -24,6 +24,7 @@
 //   list of f64 vectors   the integrator's carried vectors (integrator.hpp, IntegratorState)
 //   f64 vector            the state N_Vector (v, x, rho blocks, core/state_layout.hpp)
 //   f64 vector            the scene diagnostics' running state (maxima, last measures)
+//   f64 vector            the runaway guard's running state (driver/runaway_guard.hpp)
 //   list of (f64, string) the VTK files written so far (time, path relative to DIR)
 //   string   series.csv so far;  string  config.toml (the resolved configuration)
 //   list of (string, string)  the resolved run options, key -> text (driver/run.cpp)
@@ -45,7 +46,7 @@
 
 namespace molsph {
 
-inline constexpr std::uint32_t kCheckpointFormat = 1;
+inline constexpr std::uint32_t kCheckpointFormat = 2;  // 2: the runaway guard's state
 inline constexpr std::string_view kCheckpointMagic = "MOLSPHCK";
 inline constexpr std::size_t kCheckpointHeaderBytes = 24;  // magic, version, marker, length
 
@@ -58,6 +59,7 @@ struct Checkpoint {
   IntegratorState integrator_state;
   std::vector<double> state;
   std::vector<double> diagnostics;
+  std::vector<double> runaway_guard;
   std::vector<std::pair<double, std::string>> vtk_files;
   std::string series;
   std::string config;

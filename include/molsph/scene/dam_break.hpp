@@ -100,6 +100,12 @@ class DamBreakDiagnostics final : public SceneDiagnostics {
   DamBreakDiagnostics(const DamBreakGeometry& geometry, double gravity,
                       std::shared_ptr<const SphModel<kSceneDim>> model, Vectors2 boundary, LennardJonesLaw law);
 
+  /// Kinetic + potential energy, and internal + wall energy: together what series.csv's energy
+  /// columns add up to.
+  [[nodiscard]] double mechanical_energy(const ConstStateView<kSceneDim>& y) const override;
+  [[nodiscard]] double stored_energy(const ConstStateView<kSceneDim>& y) const override;
+  /// The initial potential energy sum m g y (y = 0 on the floor): what the column can release.
+  [[nodiscard]] EnergyScale energy_scale(const ConstStateView<kSceneDim>& y0) const override;
   [[nodiscard]] std::vector<std::string> columns() const override;
   std::vector<double> measure(double t, const ConstStateView<kSceneDim>& y) override;
   [[nodiscard]] std::vector<std::pair<std::string, double>> summary() const override;
@@ -116,10 +122,6 @@ class DamBreakDiagnostics final : public SceneDiagnostics {
   std::vector<double> last_;
   double max_penetrated_ = 0.0, max_escaped_ = 0.0, max_runup_ = 0.0, t_far_wall_ = -1.0;
 };
-
-/// Internal (compression) energy per unit mass of the Tait EOS, e(rho) = int_rho0^rho p/s^2 ds,
-/// zero at rho0.
-double tait_internal_energy(const TaitEos& eos, double rho);
 
 /// Shared implementation of the two scenes.
 class DamBreakScene : public Scene {

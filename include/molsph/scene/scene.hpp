@@ -19,10 +19,26 @@ namespace molsph {
 inline constexpr int kSceneDim = 2;  // the paper's examples are two-dimensional
 using Vectors2 = Eigen::Matrix<double, kSceneDim, Eigen::Dynamic>;
 
+/// The energy a scene's runaway bound is measured in: energy_growth_limit is a fraction of
+/// `value` (J, per metre of depth in 2-D), named in the message as `name`.
+struct EnergyScale {
+  double value = 0.0;
+  std::string name;
+};
+
 /// Measures a scene reports: one row of series.csv per output time, and scalars for the summary.
 class SceneDiagnostics {
  public:
   virtual ~SceneDiagnostics() = default;
+  /// The total energy of a state, J (per metre of depth in 2-D), is mechanical + stored energy:
+  /// what the runaway guard (driver/runaway_guard.hpp) watches. The mechanical energy (kinetic,
+  /// and potential in a body force) is a few flops a particle and read after every accepted
+  /// step; the stored energy (the fluid's compression energy, a pow() a particle, and the walls'
+  /// potential, a walk of the wall grid) is read every few steps. No side effects.
+  [[nodiscard]] virtual double mechanical_energy(const ConstStateView<kSceneDim>& y) const = 0;
+  [[nodiscard]] virtual double stored_energy(const ConstStateView<kSceneDim>& y) const = 0;
+  /// The scale the energy growth bound is a fraction of, from the initial state y0.
+  [[nodiscard]] virtual EnergyScale energy_scale(const ConstStateView<kSceneDim>& y0) const = 0;
   /// Column names of series.csv after `t`.
   [[nodiscard]] virtual std::vector<std::string> columns() const = 0;
   /// Values for those columns at time t; called at every output time, in order.
