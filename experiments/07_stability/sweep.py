@@ -19,14 +19,21 @@ a third of the default step, already fails the criterion: a spatial or physical 
 a time-step one) is tested over the next shorter candidate time (A: t/2, t/4; B: 0.004, 0.002 s
 for the drop), and the time used is recorded.
 
-A run is STABLE when
-  * it ends with status ok (no dt collapse, no non-finite state: molsph checks both),
-  * its final state and series hold no NaN or Inf,
-  * drop: the kinetic energy never exceeds 1.5 times its initial value (at the outputs);
-  * dam break: no particle ever penetrated a wall or escaped the tank (scene counters at the
-    outputs), and the total energy (kinetic + potential + wall + internal) never rose above its
-    initial value by more than 5 % of the initial potential energy.
-Anything else is UNSTABLE, with the reason recorded. A crash (exit code other than 0/1/2, a
+A run is STABLE when it ends with status ok and its final state and series hold no NaN or Inf.
+The criterion is molsph's own, checked after every accepted step: no dt collapse, no
+non-finite state, no particle through a wall or out of the tank, and its runaway guard
+(driver/runaway_guard.hpp): the total energy never rose above its initial value by more than
+energy_growth_limit of the scene's energy scale (the drop: its default 0.5 of the initial total
+energy; the dam break: 0.05 of the initial potential energy, passed as --set
+energy_growth_limit=0.05, the map's criterion since it was first drawn), and no step crawled
+below 1e-3 of the running median. Anything else is UNSTABLE, with molsph's message as reason.
+
+The criterion the map used before molsph had a guard is kept as a check, read from the series
+at the outputs: drop: the kinetic energy never exceeds 1.5 times its initial value; dam break:
+no particle penetrated or escaped and the total energy (kinetic + potential + wall + internal)
+never rose by more than 5 % of the initial potential energy. A run molsph calls ok that fails
+that check is a defect of the guard (logged to OUT/crashes.txt); the converse (molsph stops a
+run between two outputs that look fine) is counted in `criteria_agree = 0` rows only. A crash (exit code other than 0/1/2, a
 missing summary.json, NaN in the outputs of an ok run) is a defect, logged to OUT/crashes.txt.
 Every run has a step cap a few times the steps of a stable run, so a collapsing step ends soon.
 
@@ -52,6 +59,8 @@ import molsphexp as mx  # noqa: E402
 SPATIAL_OUT = HERE.parent / "05_spatial_convergence" / "out"
 KE_FACTOR = 1.5
 ENERGY_RISE = 0.05
+# The code's own bound per scene (energy_growth_limit); None: the scene's default.
+GUARD_LIMIT = {"elliptical-drop": None, "dam-break": ENERGY_RISE}
 
 # Part A writes outputs (and checks the criterion) every t_end / 5 only: molsph ends every step
 # at an output time, so a finer output grid would cap the step and hide the CFL limit (the rows
@@ -82,22 +91,17 @@ LOOSE_RTOL = [1e-2, 1e-3, 1e-4]
 COLUMNS = ["mode", "part", "scene", "formulation", "integrator", "axis", "value", "step_control", "t_end",
            "status", "stable", "reason", "message", "steps", "rhs_evaluations", "rejected_steps", "mean_dt",
            "dt_clipped",
-           "wall_seconds", "ke_max_ratio", "energy_rise", "max_penetrated", "max_escaped", "a_error", "ab_error",
-           "max_ab_error", "particles", "c0", "defect"]
+           "wall_seconds", "ke_max_ratio", "energy_rise", "largest_energy_rise", "posthoc_stable", "criteria_agree",
+           "max_penetrated", "max_escaped", "a_error", "ab_error", "max_ab_error", "particles", "c0", "defect"]
 LIMIT_COLUMNS = ["mode", "scene", "formulation", "integrator", "theoretical_order", "stages", "t_end", "cfl_stable",
                  "cfl_unstable", "cfl_per_stage", "runs", "non_monotonic", "reason_at_unstable"]
 
 
-def judge(scene: str, res: dict) -> dict:
-    """The stability criterion of the module docstring: {'stable': 0/1, 'reason': text, ...}."""
+def posthoc(scene: str, res: dict) -> tuple[dict, list]:
+    """The map's criterion before molsph had a guard, from the series at the outputs."""
     s, d = res["summary"], res["dir"]
     out = {"ke_max_ratio": math.nan, "energy_rise": math.nan, "max_penetrated": s.get("max_penetrated", ""),
            "max_escaped": s.get("max_escaped", "")}
-    if res["status"] != "ok":
-        why = res["message"] or res["status"]
-        return {**out, "stable": 0, "reason": f"{res['status']}: {why}"[:160]}
-    if res["defect"]:
-        return {**out, "stable": 0, "reason": f"defect: {res['defect']}"}
     ser = mx.read_series(d)
     reasons = []
     if scene == "elliptical-drop":
@@ -117,7 +121,26 @@ def judge(scene: str, res: dict) -> dict:
             reasons.append(f"{s['max_penetrated']:g} particle(s) penetrated a wall")
         if mx.fnum(s.get("max_escaped", 0)) > 0:
             reasons.append(f"{s['max_escaped']:g} particle(s) escaped the tank")
-    return {**out, "stable": int(not reasons), "reason": "; ".join(reasons) if reasons else "ok"}
+    return out, reasons
+
+
+def judge(scene: str, res: dict, crashes) -> dict:
+    """The stability criterion of the module docstring: {'stable': 0/1, 'reason': text, ...}."""
+    out, reasons = posthoc(scene, res)
+    out["largest_energy_rise"] = res["summary"].get("largest_energy_rise", "")
+    out["posthoc_stable"] = int(not reasons)
+    if res["status"] != "ok":
+        why = res["message"] or res["status"]
+        out["criteria_agree"] = int(not out["posthoc_stable"])
+        return {**out, "stable": 0, "reason": f"{res['status']}: {why}"[:160]}
+    if res["defect"]:
+        return {**out, "stable": 0, "reason": f"defect: {res['defect']}", "criteria_agree": ""}
+    out["criteria_agree"] = out["posthoc_stable"]
+    if reasons:
+        crashes.record(res.get("cmd", str(res["dir"])),
+                       f"molsph's guard called a run ok that the map's check calls unstable ({'; '.join(reasons)})")
+        return {**out, "stable": 0, "reason": "guard missed: " + "; ".join(reasons)}
+    return {**out, "stable": 1, "reason": "ok"}
 
 
 class Sweep:
@@ -134,9 +157,11 @@ class Sweep:
         self.n += 1
         d = self.out / "runs" / f"{self.n:05d}"
         extra = ["--max-steps", str(int(cap))] if cap else []
+        if GUARD_LIMIT.get(scene) is not None:
+            extra += ["--set", f"energy_growth_limit={GUARD_LIMIT[scene]}"]
         res = mx.run(scene, d, ["--formulation", form, "--integrator", name, *args, *extra], self.crashes,
                      timeout=1800)
-        j = judge(scene, res)
+        j = judge(scene, res, self.crashes)
         s = res["summary"]
         steps = mx.fnum(s.get("steps"))
         t_reached = mx.fnum(s.get("t_reached"))
