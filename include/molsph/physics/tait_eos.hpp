@@ -31,13 +31,9 @@ struct TaitEos {
   /// Internal (compression) energy per unit mass, e(rho) = int_rho0^rho p(s) / s^2 ds, J/kg:
   /// the work stored by compressing from rho0 (Monaghan 1992, the energy a barotropic SPH fluid
   /// exchanges with its kinetic energy). gamma = 1 has its own closed form (the log).
-  [[nodiscard]] double internal_energy(double rho) const {
-    const double g = gamma, r0 = rho0;
-    if (std::abs(g - 1.0) < 1e-12)
-      return B / r0 * std::log(rho / r0) + (B - p_background) * (1.0 / rho - 1.0 / r0);
-    return B * (std::pow(rho / r0, g - 1.0) / ((g - 1.0) * r0) + 1.0 / rho - g / ((g - 1.0) * r0)) +
-           p_background * (1.0 / r0 - 1.0 / rho);
-  }
+  // Out of line (src/physics/tait_eos.cpp): compiled once, so every caller gets the same
+  // rounding (series.csv's internal_energy column is compared bit for bit across versions).
+  [[nodiscard]] double internal_energy(double rho) const;
   /// B for a prescribed reference sound speed: B = rho0 c0^2 / gamma.
   static double stiffness_for(double c0, double rho0, double gamma) { return rho0 * c0 * c0 / gamma; }
 };
