@@ -107,6 +107,33 @@ def extremes_map(runs, png):
     plt.close(fig)
 
 
+def criteria_section(runs) -> str:
+    """molsph's own criterion (the runaway guard) against the map's post-hoc check at the outputs."""
+    own = [r for r in runs if r.get("posthoc_stable", "") != ""]  # imported 05 rows carry no check
+    ok = [r for r in own if r["status"] == "ok"]
+    missed = [r for r in ok if r["posthoc_stable"] == "0"]
+    guard = [r for r in own if r["status"] == "unstable" and "runaway energy" in r["message"]]
+    crawl = [r for r in own if r["status"] == "unstable" and "crawling step" in r["message"]]
+    stricter = [r for r in own if r["status"] != "ok" and r["posthoc_stable"] == "1"]
+    ke = [mx.fnum(r["ke_max_ratio"]) for r in ok if r["scene"] == "elliptical-drop"]
+    rise = [mx.fnum(r["energy_rise"]) for r in ok if r["scene"] != "elliptical-drop"]
+    ke = [v for v in ke if math.isfinite(v)]
+    rise = [v for v in rise if math.isfinite(v)]
+    lines = [f"## molsph's criterion against the post-hoc check\n",
+             f"* runs judged by molsph itself: {len(own)}; ended ok: {len(ok)}",
+             f"* ok runs that fail the post-hoc check (defects of the guard): {len(missed)}",
+             f"* stopped by the runaway guard: {len(guard)} by energy, {len(crawl)} by a crawling step",
+             f"* stopped by molsph before a written output failed the post-hoc check: {len(stricter)} (the guard "
+             f"stops at the step that crosses its bound, so the output that would show it is never written)"]
+    if ke:
+        lines.append(f"* drop, ok runs: largest kinetic energy over the outputs up to {max(ke):.4g} x its initial "
+                     f"value (bound 1.5)")
+    if rise:
+        lines.append(f"* dam break, ok runs: largest total-energy rise up to {max(rise):.3g} x the initial potential "
+                     f"energy (bound 0.05)")
+    return "\n".join(lines)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default=str(HERE / "out"))
@@ -183,6 +210,7 @@ def main():
             ["axis", "value", "formulation", "integrator", "control", "status", "stable", "steps", "particles",
              "a_error %", "max_ab_error %", "reason"], rows))
         extremes_map(runs, out / "stability_extremes.png")
+    md.append(criteria_section(runs))
     text = "\n\n".join(md) + "\n"
     (out / "stability.md").write_text(text)
     print(text)
