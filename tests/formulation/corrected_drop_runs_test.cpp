@@ -57,14 +57,15 @@ std::ostream& operator<<(std::ostream& os, const Case& c) { return os << c.formu
 //     beyond their stability limit where the correction stiffens the drop's tips late in the
 //     run, and pressure noise grows from t ~ 0.006 s; at cfl 0.15 modified Euler gives 0.011 %)
 //   standard-corrected, every integrator:           0.11 %, 0.09 %
-std::vector<Case> cases() {
+std::vector<Case> cases(const std::string& formulation) {
   std::vector<Case> out;
   for (const char* i : {"modified-euler", "midpoint", "verlet", "rk4", "dormand-prince", "cvode-adams"}) {
     const bool adaptive = std::string(i) == "dormand-prince" || std::string(i) == "cvode-adams";
     const bool symplectic_pair = std::string(i) == "modified-euler" || std::string(i) == "verlet";
-    out.push_back({"standard", i, adaptive, 0.015, 0.01});
-    out.push_back({"corrected", i, adaptive, symplectic_pair ? 0.016 : 3e-4, symplectic_pair ? 0.016 : 2e-3});
-    out.push_back({"standard-corrected", i, adaptive, 2.5e-3, 2e-3});
+    if (formulation == "standard") out.push_back({"standard", i, adaptive, 0.015, 0.01});
+    if (formulation == "corrected")
+      out.push_back({"corrected", i, adaptive, symplectic_pair ? 0.016 : 3e-4, symplectic_pair ? 0.016 : 2e-3});
+    if (formulation == "standard-corrected") out.push_back({"standard-corrected", i, adaptive, 2.5e-3, 2e-3});
   }
   return out;
 }
@@ -84,9 +85,7 @@ RunOptions drop_options(const std::string& formulation, const std::string& integ
 
 }  // namespace
 
-BOOST_AUTO_TEST_SUITE(corrected_drop_runs)
-
-BOOST_DATA_TEST_CASE(drop_reaches_the_end_time, bdata::make(cases()), c) {
+static void check_drop_run(const Case& c) {
   RunOptions o = drop_options(c.formulation, c.integrator, c.adaptive, "default");
   const RunResult r = run_simulation(o);
   BOOST_TEST_REQUIRE(r.status == "ok", r.message);
@@ -104,6 +103,22 @@ BOOST_DATA_TEST_CASE(drop_reaches_the_end_time, bdata::make(cases()), c) {
   const bool corrected = std::string(c.formulation) != "standard";
   BOOST_TEST((header.find("correction_fallbacks") != std::string::npos) == corrected);
 }
+
+// One suite a formulation, so that CTest runs them side by side (each is a minute or more under
+// the sanitizers).
+BOOST_AUTO_TEST_SUITE(corrected_drop_runs_standard)
+BOOST_DATA_TEST_CASE(drop_reaches_the_end_time, bdata::make(cases("standard")), c) { check_drop_run(c); }
+BOOST_AUTO_TEST_SUITE_END()
+
+BOOST_AUTO_TEST_SUITE(corrected_drop_runs_corrected)
+BOOST_DATA_TEST_CASE(drop_reaches_the_end_time, bdata::make(cases("corrected")), c) { check_drop_run(c); }
+BOOST_AUTO_TEST_SUITE_END()
+
+BOOST_AUTO_TEST_SUITE(corrected_drop_runs_standard_corrected)
+BOOST_DATA_TEST_CASE(drop_reaches_the_end_time, bdata::make(cases("standard-corrected")), c) { check_drop_run(c); }
+BOOST_AUTO_TEST_SUITE_END()
+
+BOOST_AUTO_TEST_SUITE(corrected_drop_readings)
 
 // The readings without a free-surface condition: a uniform pressure exerts no force (collocation)
 // or the zeroth-order error of G_ji alone drives the surface (transpose), and the drop is lost
