@@ -44,6 +44,7 @@ struct Case {
   const char* integrator;
   bool adaptive;
   double a_bound, ab_bound;  // bounds on the error of a(t_end) and on max_t |ab - 1|
+  double cfl = 0.0;          // 0: the default step rule (CFL 0.3 for the fixed-step methods)
 };
 std::ostream& operator<<(std::ostream& os, const Case& c) { return os << c.formulation << " + " << c.integrator; }
 
@@ -53,9 +54,12 @@ std::ostream& operator<<(std::ostream& os, const Case& c) { return os << c.formu
 // max |ab - 1|:
 //   standard, every integrator:                     0.81 %, 0.54 %
 //   corrected, midpoint / rk4 / dormand-prince / cvode-adams: 0.011 %, 0.087 %
-//   corrected, modified-euler / verlet:             0.79 %, 0.80 % (at cfl 0.3 both run
-//     beyond their stability limit where the correction stiffens the drop's tips late in the
-//     run, and pressure noise grows from t ~ 0.006 s; at cfl 0.15 modified Euler gives 0.011 %)
+//   corrected, modified-euler / verlet at cfl 0.15: 0.0105 %, 0.087 %. They run at cfl 0.15
+//     because at the default 0.3 both are at their stability limit (0.31-0.375,
+//     paper/stability.md): the correction stiffens the drop's tips late in the run, pressure
+//     noise grows from t ~ 0.006 s (0.79 %, 0.80 %), and the total energy gains 0.499 of its
+//     initial value, a hair under the runaway guard's bound 0.5: whether the run ends ok would
+//     depend on the last bits of the arithmetic.
 //   standard-corrected, every integrator:           0.11 %, 0.09 %
 std::vector<Case> cases(const std::string& formulation) {
   std::vector<Case> out;
@@ -64,7 +68,7 @@ std::vector<Case> cases(const std::string& formulation) {
     const bool symplectic_pair = std::string(i) == "modified-euler" || std::string(i) == "verlet";
     if (formulation == "standard") out.push_back({"standard", i, adaptive, 0.015, 0.01});
     if (formulation == "corrected")
-      out.push_back({"corrected", i, adaptive, symplectic_pair ? 0.016 : 3e-4, symplectic_pair ? 0.016 : 2e-3});
+      out.push_back({"corrected", i, adaptive, 3e-4, 2e-3, symplectic_pair ? 0.15 : 0.0});
     if (formulation == "standard-corrected") out.push_back({"standard-corrected", i, adaptive, 2.5e-3, 2e-3});
   }
   return out;
@@ -87,6 +91,7 @@ RunOptions drop_options(const std::string& formulation, const std::string& integ
 
 static void check_drop_run(const Case& c) {
   RunOptions o = drop_options(c.formulation, c.integrator, c.adaptive, "default");
+  if (c.cfl > 0.0) o.step.cfl = c.cfl;
   const RunResult r = run_simulation(o);
   BOOST_TEST_REQUIRE(r.status == "ok", r.message);
   BOOST_TEST(r.t_reached == 0.008);
