@@ -80,18 +80,6 @@ RunOptions options(const Case& c, const fs::path& dir) {
   return o;
 }
 
-std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> row;
-    std::istringstream fields(line);
-    for (std::string f; std::getline(fields, f, ',');) row.push_back(f);
-    rows.push_back(row);
-  }
-  return rows;
-}
-
 /// Largest |a - b| of final.csv columns [first, last] over all particles.
 double max_difference(const std::string& a, const std::string& b, int first, int last) {
   const auto ra = csv_rows(a), rb = csv_rows(b);

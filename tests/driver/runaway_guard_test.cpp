@@ -71,18 +71,6 @@ std::string unstable_message(RunawayGuard& g, const ThreeParticles& p, Integrato
   return {};
 }
 
-std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> row;
-    std::istringstream fields(line);
-    for (std::string f; std::getline(fields, f, ',');) row.push_back(f);
-    rows.push_back(row);
-  }
-  return rows;
-}
-
 std::size_t column(const std::vector<std::string>& header, const std::string& name) {
   for (std::size_t k = 0; k < header.size(); ++k)
     if (header[k] == name) return k;
