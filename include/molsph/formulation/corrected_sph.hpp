@@ -41,6 +41,10 @@
 // - The deviator uses the printed 1/3 also in 2-D: a plane-strain flow of a 3-D fluid with
 //   Stokes' hypothesis (zero bulk viscosity), D_zz = 0.
 //
+// Density diffusion (density_diffusion_antuono2010.hpp, not in the paper) is a compile-time
+// switch: when on, D_i is added to eq. (31), with the renormalised density gradient taken from
+// the corrected gradients this formulation computes anyway.
+//
 // Where the correction matrix is singular or badly conditioned the operator falls back
 // smoothly to the Shepard gradient (gradient_correction.hpp, fallback_blend.hpp); the
 // number of particles affected is reported through counters() in series.csv.
@@ -53,6 +57,7 @@
 #include <vector>
 
 #include "molsph/correction/gradient_correction.hpp"
+#include "molsph/formulation/density_diffusion_antuono2010.hpp"
 #include "molsph/formulation/formulation.hpp"
 #include "molsph/physics/sph_model.hpp"
 
@@ -96,7 +101,7 @@ CorrectionCounters compute_corrected_gradients(const GradientCorrection<Dim, Ker
   return {blended, fallbacks, min_condition};
 }
 
-template <int Dim, class Kernel, CorrectedMomentum Form>
+template <int Dim, class Kernel, CorrectedMomentum Form, bool Diffusion = false>
 class CorrectedSph final : public Formulation<Dim> {
  public:
   using Vector = Eigen::Matrix<double, Dim, 1>;
@@ -109,7 +114,7 @@ class CorrectedSph final : public Formulation<Dim> {
         velocity_gradient_(static_cast<std::size_t>(model.particles()), Matrix::Zero()),
         stress_(static_cast<std::size_t>(model.particles()), Matrix::Zero()),
         weighted_stress_(Form == CorrectedMomentum::variational ? gradient_.size() : 0),
-        weighted_shepard_(Form == CorrectedMomentum::variational ? gradient_.size() : 0) {}
+        weighted_shepard_(Form == CorrectedMomentum::variational ? gradient_.size() : 0), diffusion_(model) {}
 
   [[nodiscard]] const char* name() const override { return "corrected"; }
 
@@ -125,8 +130,9 @@ class CorrectedSph final : public Formulation<Dim> {
     }
 
     counters_ = compute_corrected_gradients(correction_, y, nl, volume_, gradient_);
+    if constexpr (Diffusion) diffusion_.prepare(kernel_, y, nl, volume_, gradient_);
 
-    // Velocity gradient (33), stress (2), continuity (31).
+    // Velocity gradient (33), stress (2), continuity (31) (+ density diffusion when on).
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) {
       const auto si = static_cast<std::size_t>(i);
@@ -134,12 +140,15 @@ class CorrectedSph final : public Formulation<Dim> {
       const auto xi = y.x.col(i);
       const auto vi = y.v.col(i);
       Matrix grad_v = Matrix::Zero();
+      [[maybe_unused]] double diffusion = 0.0;  // sum_j V_j psi_ij . grad_i W_ij
       for (long s = nl.begin(i); s < nl.end(i); ++s) {
         const long j = nl.indices[static_cast<std::size_t>(s)];
         const Vector dx = xi - y.x.col(j);
         const double r = dx.norm();
-        const Vector gij = g(kernel_.value(r), kernel_.gradient_factor(r) * dx);
+        const Vector grad_w = kernel_.gradient_factor(r) * dx;
+        const Vector gij = g(kernel_.value(r), grad_w);
         grad_v.noalias() += (volume_[j] * (y.v.col(j) - vi)) * gij.transpose();
+        if constexpr (Diffusion) diffusion += diffusion_.pair(y, i, j, dx, r * r, grad_w, volume_[j]);
       }
       velocity_gradient_[si] = grad_v;
       const double div_v = grad_v.trace();
@@ -147,6 +156,7 @@ class CorrectedSph final : public Formulation<Dim> {
       stress_[si] = 2.0 * mu * strain_rate;
       stress_[si].diagonal().array() -= pressure_[i] + (2.0 / 3.0) * mu * div_v;
       dydt.rho[i] = -y.rho[i] * div_v;
+      if constexpr (Diffusion) dydt.rho[i] += diffusion_.coefficient() * diffusion;
       dydt.x.col(i) = vi;
       if constexpr (Form == CorrectedMomentum::variational) {
         // V_j T_j A_j / S_j and V_j T_j A_j grad S_j / S_j^2: the two parts of V_j T_j G_ji.
@@ -198,6 +208,7 @@ class CorrectedSph final : public Formulation<Dim> {
   std::vector<Matrix> weighted_stress_;
   std::vector<Vector> weighted_shepard_;
   CorrectionCounters counters_;
+  DensityDiffusionTerm<Dim, Diffusion> diffusion_;
 };
 
 }  // namespace molsph

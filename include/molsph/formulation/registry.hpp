@@ -1,10 +1,12 @@
 // Formulations by name: `--formulation NAME` and `molsph list` come from here. Each
 // formulation declares the parameters it reads; make_formulation composes the pair loop for the
-// terms the parameters switch on (e.g. alpha = beta = 0 removes artificial viscosity from it).
+// terms the parameters switch on (e.g. alpha = beta = 0 removes artificial viscosity from it,
+// density_diffusion = off removes the delta-SPH term).
 #pragma once
 
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <fmt/format.h>
@@ -63,6 +65,11 @@ inline void declare_formulation_parameters(const std::string& name, ParameterSet
   if (name == "standard-corrected")
     p.declare_choice("pair_gradient", "antisymmetric", {"antisymmetric", "collocation", "transpose"},
                      "kernel gradient of eq. 34: (G_ij - G_ji)/2, G_ij or -G_ji (G_ij: corrected, at x_i, of j's kernel)");
+  // Every formulation: the delta-SPH density diffusion of Antuono et al. (2010), off by default
+  // (the paper's equations; density_diffusion_antuono2010.hpp).
+  p.declare_choice("density_diffusion", "off", {"off", "antuono2010"},
+                   "density diffusion in the continuity equation: off or delta-SPH (Antuono et al. 2010)");
+  p.declare_real("delta", defaults.delta, 0.0, 10.0, "delta-SPH coefficient delta of density_diffusion=antuono2010");
   if (name == "corrected" || name == "standard-corrected")
     p.declare_real("correction_threshold", defaults.correction_threshold, 1.0e-3, 1.0,
                    "gradient correction used in full where sigma_min(L) >= this, Shepard gradient below half of it");
@@ -86,6 +93,18 @@ void apply_formulation_parameters(const ParameterSet& p, SphModel<Dim>& model) {
                                                          : CorrectedPairGradient::transpose;
   }
   if (p.has("correction_threshold")) model.correction_threshold = p.real("correction_threshold");
+  if (p.has("density_diffusion"))
+    model.density_diffusion =
+        p.choice("density_diffusion") == "antuono2010" ? DensityDiffusion::antuono2010 : DensityDiffusion::off;
+  if (p.has("delta")) model.delta = p.real("delta");
+}
+
+/// Calls f with std::bool_constant<on> for the density-diffusion switch: each formulation is
+/// instantiated with and without the term, and only the chosen one runs.
+template <int Dim, class F>
+auto with_density_diffusion(const SphModel<Dim>& model, F&& f) {
+  if (model.density_diffusion == DensityDiffusion::antuono2010) return f(std::true_type{});
+  return f(std::false_type{});
 }
 
 template <int Dim>
@@ -94,31 +113,34 @@ std::unique_ptr<Formulation<Dim>> make_formulation(const std::string& name, cons
   require_formulation(name);
   return with_kernel<Dim>(kernel, [&](auto* tag) -> std::unique_ptr<Formulation<Dim>> {
     using K = std::remove_pointer_t<decltype(tag)>;
-    const bool viscosity = model.alpha != 0.0 || model.beta != 0.0;
-    if (name == "corrected") {
-      if (model.corrected_momentum == CorrectedMomentum::variational)
-        return std::make_unique<CorrectedSph<Dim, K, CorrectedMomentum::variational>>(model);
-      return std::make_unique<CorrectedSph<Dim, K, CorrectedMomentum::collocation>>(model);
-    }
-    if (name == "standard-corrected") {
-      using G = CorrectedPairGradient;
-      switch (model.corrected_pair_gradient) {
-        case G::antisymmetric:
-          if (viscosity) return std::make_unique<StandardCorrectedSph<Dim, K, G::antisymmetric, true>>(model);
-          return std::make_unique<StandardCorrectedSph<Dim, K, G::antisymmetric, false>>(model);
-        case G::collocation:
-          if (viscosity) return std::make_unique<StandardCorrectedSph<Dim, K, G::collocation, true>>(model);
-          return std::make_unique<StandardCorrectedSph<Dim, K, G::collocation, false>>(model);
-        case G::transpose:
-          if (viscosity) return std::make_unique<StandardCorrectedSph<Dim, K, G::transpose, true>>(model);
-          return std::make_unique<StandardCorrectedSph<Dim, K, G::transpose, false>>(model);
+    return with_density_diffusion(model, [&](auto diffusion) -> std::unique_ptr<Formulation<Dim>> {
+      constexpr bool D = decltype(diffusion)::value;
+      const bool viscosity = model.alpha != 0.0 || model.beta != 0.0;
+      if (name == "corrected") {
+        if (model.corrected_momentum == CorrectedMomentum::variational)
+          return std::make_unique<CorrectedSph<Dim, K, CorrectedMomentum::variational, D>>(model);
+        return std::make_unique<CorrectedSph<Dim, K, CorrectedMomentum::collocation, D>>(model);
       }
-    }
-    const bool xsph = model.xsph_epsilon != 0.0;
-    if (viscosity && xsph) return std::make_unique<StandardSph<Dim, K, true, true>>(model);
-    if (viscosity) return std::make_unique<StandardSph<Dim, K, true, false>>(model);
-    if (xsph) return std::make_unique<StandardSph<Dim, K, false, true>>(model);
-    return std::make_unique<StandardSph<Dim, K, false, false>>(model);
+      if (name == "standard-corrected") {
+        using G = CorrectedPairGradient;
+        switch (model.corrected_pair_gradient) {
+          case G::antisymmetric:
+            if (viscosity) return std::make_unique<StandardCorrectedSph<Dim, K, G::antisymmetric, true, D>>(model);
+            return std::make_unique<StandardCorrectedSph<Dim, K, G::antisymmetric, false, D>>(model);
+          case G::collocation:
+            if (viscosity) return std::make_unique<StandardCorrectedSph<Dim, K, G::collocation, true, D>>(model);
+            return std::make_unique<StandardCorrectedSph<Dim, K, G::collocation, false, D>>(model);
+          case G::transpose:
+            if (viscosity) return std::make_unique<StandardCorrectedSph<Dim, K, G::transpose, true, D>>(model);
+            return std::make_unique<StandardCorrectedSph<Dim, K, G::transpose, false, D>>(model);
+        }
+      }
+      const bool xsph = model.xsph_epsilon != 0.0;
+      if (viscosity && xsph) return std::make_unique<StandardSph<Dim, K, true, true, D>>(model);
+      if (viscosity) return std::make_unique<StandardSph<Dim, K, true, false, D>>(model);
+      if (xsph) return std::make_unique<StandardSph<Dim, K, false, true, D>>(model);
+      return std::make_unique<StandardSph<Dim, K, false, false, D>>(model);
+    });
   });
 }
 

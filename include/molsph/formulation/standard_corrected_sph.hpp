@@ -34,7 +34,9 @@
 //   the difference form, equal to the printed sum because sum_j V_j G_ij = 0.
 // - No XSPH: eq. (35) moves the particles with v.
 //
-// The viscosity is a compile-time switch as in standard SPH (alpha = beta = 0 removes it).
+// The viscosity is a compile-time switch as in standard SPH (alpha = beta = 0 removes it), and so
+// is density diffusion (density_diffusion_antuono2010.hpp, not in the paper: D_i added to eq. 35,
+// the renormalised density gradient from the corrected gradients computed anyway).
 #pragma once
 
 #include <cmath>
@@ -42,12 +44,13 @@
 #include <vector>
 
 #include "molsph/formulation/corrected_sph.hpp"
+#include "molsph/formulation/density_diffusion_antuono2010.hpp"
 #include "molsph/formulation/formulation.hpp"
 #include "molsph/physics/sph_model.hpp"
 
 namespace molsph {
 
-template <int Dim, class Kernel, CorrectedPairGradient PairGradient, bool Viscosity>
+template <int Dim, class Kernel, CorrectedPairGradient PairGradient, bool Viscosity, bool Diffusion = false>
 class StandardCorrectedSph final : public Formulation<Dim> {
  public:
   using Vector = Eigen::Matrix<double, Dim, 1>;
@@ -55,7 +58,7 @@ class StandardCorrectedSph final : public Formulation<Dim> {
   StandardCorrectedSph(const SphModel<Dim>& model)  // NOLINT(google-explicit-constructor)
       : model_(model), kernel_(model.h), correction_(kernel_, FallbackBlend(model.correction_threshold)),
         volume_(model.particles()), pr_(model.particles()), c_(model.particles()),
-        gradient_(static_cast<std::size_t>(model.particles())) {}
+        gradient_(static_cast<std::size_t>(model.particles())), diffusion_(model) {}
 
   [[nodiscard]] const char* name() const override { return "standard-corrected"; }
 
@@ -76,12 +79,14 @@ class StandardCorrectedSph final : public Formulation<Dim> {
     }
 
     counters_ = compute_corrected_gradients(correction_, y, nl, volume_, gradient_);
+    if constexpr (Diffusion) diffusion_.prepare(kernel_, y, nl, volume_, gradient_);
 
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) {
       const CorrectedGradient<Dim>& gi = gradient_[static_cast<std::size_t>(i)];
       Vector acc = Vector::Zero();
       double div = 0.0;  // sum_j V_j (v_j - v_i) . G_ij
+      [[maybe_unused]] double diffusion = 0.0;  // sum_j V_j psi_ij . grad_i W_ij
       const auto xi = y.x.col(i);
       const auto vi = y.v.col(i);
       for (long s = nl.begin(i); s < nl.end(i); ++s) {
@@ -111,9 +116,11 @@ class StandardCorrectedSph final : public Formulation<Dim> {
           else acc += (m[j] * coeff) * gji;
         }
         div += volume_[j] * dv.dot(gij);
+        if constexpr (Diffusion) diffusion += diffusion_.pair(y, i, j, dx, r2, grad_w, volume_[j]);
       }
       dydt.v.col(i) = acc;
       dydt.rho[i] = -y.rho[i] * div;
+      if constexpr (Diffusion) dydt.rho[i] += diffusion_.coefficient() * diffusion;
       dydt.x.col(i) = vi;
     }
   }
@@ -131,6 +138,7 @@ class StandardCorrectedSph final : public Formulation<Dim> {
   Eigen::VectorXd volume_, pr_, c_;
   std::vector<CorrectedGradient<Dim>> gradient_;
   CorrectionCounters counters_;
+  DensityDiffusionTerm<Dim, Diffusion> diffusion_;
 };
 
 }  // namespace molsph

@@ -18,24 +18,26 @@
 // The pair terms are pairwise antisymmetric and central, so linear and angular momentum are
 // conserved to round-off; masses are constant, so mass is conserved exactly.
 //
-// Viscosity and XSPH are compile-time switches chosen at set-up (make_standard_sph): a scene
+// Viscosity, XSPH and density diffusion (density_diffusion_antuono2010.hpp, not in the paper;
+// it adds D_i to eq. 23) are compile-time switches chosen at set-up (make_formulation): a scene
 // that turns one off never evaluates it in the pair loop.
 #pragma once
 
 #include <cmath>
 #include <vector>
 
+#include "molsph/formulation/density_diffusion_antuono2010.hpp"
 #include "molsph/formulation/formulation.hpp"
 #include "molsph/physics/sph_model.hpp"
 
 namespace molsph {
 
-template <int Dim, class Kernel, bool Viscosity, bool Xsph>
+template <int Dim, class Kernel, bool Viscosity, bool Xsph, bool Diffusion = false>
 class StandardSph final : public Formulation<Dim> {
  public:
   StandardSph(const SphModel<Dim>& model)  // NOLINT(google-explicit-constructor)
       : model_(model), kernel_(model.h), pr_(model.particles()), c_(model.particles()),
-        u_(Dim, model.particles()) {}
+        u_(Dim, model.particles()), diffusion_(model) {}
 
   [[nodiscard]] const char* name() const override { return "standard"; }
 
@@ -70,11 +72,13 @@ class StandardSph final : public Formulation<Dim> {
       }
     }
     const auto& u = transport_velocity(y);
+    if constexpr (Diffusion) diffusion_.prepare(model_, y, nl);
 
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) {
       Eigen::Matrix<double, Dim, 1> acc = Eigen::Matrix<double, Dim, 1>::Zero();
       double div = 0.0;  // sum_j V_j (u_i - u_j) . grad_i W_ij
+      [[maybe_unused]] double diffusion = 0.0;  // sum_j V_j psi_ij . grad_i W_ij
       const auto xi = y.x.col(i);
       const auto vi = y.v.col(i);
       for (long s = nl.begin(i); s < nl.end(i); ++s) {
@@ -93,9 +97,11 @@ class StandardSph final : public Formulation<Dim> {
         }
         acc -= (m[j] * coeff) * grad;
         div += m[j] / y.rho[j] * (u.col(i) - u.col(j)).dot(grad);
+        if constexpr (Diffusion) diffusion += diffusion_.term().pair(y, i, j, dx, r2, grad, diffusion_.volume()[j]);
       }
       dydt.v.col(i) = acc;
       dydt.rho[i] = y.rho[i] * div;
+      if constexpr (Diffusion) dydt.rho[i] += diffusion_.term().coefficient() * diffusion;
       dydt.x.col(i) = u.col(i);
     }
   }
@@ -112,6 +118,7 @@ class StandardSph final : public Formulation<Dim> {
   Kernel kernel_;
   Eigen::VectorXd pr_, c_;
   Eigen::Matrix<double, Dim, Eigen::Dynamic> u_;
+  std::conditional_t<Diffusion, DensityDiffusionWithCorrection<Dim, Kernel>, NoDensityDiffusion> diffusion_;
 };
 
 }  // namespace molsph

@@ -16,6 +16,8 @@ namespace molsph {
 enum class CorrectedMomentum { variational, collocation };
 /// The kernel gradient in standard-corrected SPH's pair term (34): (G_ij - G_ji)/2, G_ij or -G_ji.
 enum class CorrectedPairGradient { antisymmetric, collocation, transpose };
+/// Density diffusion in the continuity equation (formulation/density_diffusion_antuono2010.hpp).
+enum class DensityDiffusion { off, antuono2010 };
 
 template <int Dim>
 struct SphModel {
@@ -44,6 +46,11 @@ struct SphModel {
   // paper/equations.md say what each conserves and how each fares on a free surface).
   CorrectedMomentum corrected_momentum = CorrectedMomentum::variational;              // eq. (30)
   CorrectedPairGradient corrected_pair_gradient = CorrectedPairGradient::antisymmetric;  // eq. (34)
+
+  // Density diffusion, any formulation: off (the paper's equations) or the delta-SPH term of
+  // Antuono et al. (2010) with coefficient delta (their 0.1).
+  DensityDiffusion density_diffusion = DensityDiffusion::off;
+  double delta = 0.1;
 
   // Axis-aligned box a fluid particle must stay inside; leaving it ends the run as unstable.
   Eigen::Matrix<double, Dim, 1> domain_lo =

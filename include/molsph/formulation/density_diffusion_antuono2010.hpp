@@ -1,0 +1,149 @@
+// Density diffusion in the continuity equation: the delta-SPH term of Antuono, Colagrossi,
+// Marrone and Molteni (2010, "Free-surface flows solved by means of SPH schemes with numerical
+// diffusive terms", Comput. Phys. Commun. 181:532-549, eq. 12-13 there), a composable term that
+// every formulation adds to its drho_i/dt when `density_diffusion = antuono2010`:
+//
+//   drho_i/dt += D_i,   D_i = delta h c0 sum_j V_j psi_ij . grad_i W_ij,   V_j = m_j / rho_j
+//   psi_ij = 2 (rho_j - rho_i) (x_j - x_i) / (r_ij^2 + eta^2) - (<grad rho>^L_i + <grad rho>^L_j)
+//   <grad rho>^L_i = sum_j V_j (rho_j - rho_i) G_ij                  (renormalised gradient)
+//
+// with delta = 0.1 (Antuono et al.'s value), eta^2 = 0.01 h^2 and c0 the EOS's reference sound
+// speed. Why each piece:
+// - The first part of psi_ij is a Laplacian of rho (Morris-type second difference along the
+//   pair): on its own it diffuses the hydrostatic density gradient, so a column at rest would
+//   not stay at rest. Subtracting the mean of the two particles' first-order gradients removes
+//   the linear part of rho from the pair difference: for a linear field rho = rho_i + g.(x - x_i),
+//   where the gradient is exact (<grad rho>^L = g), the pair term is
+//     V_j [2 (g.d) d / (r^2 + eta^2) - 2 g] . grad_i W_ij,   d = x_j - x_i,
+//   and with grad_i W_ij = -W'(r) d / r the sum over j is 2 sum_j V_j W'(r) (g.d) eta^2 / (r (r^2 + eta^2)):
+//   exactly zero for eta = 0 on any particle arrangement, O(eta^2 / r^2) ~ 1 % of each pair's
+//   part otherwise, and zero to round-off on a lattice where the support is symmetric. So the
+//   term acts on the non-linear, noisy part of rho (what destabilises the runs) and leaves a
+//   hydrostatic column alone.
+// - eta^2 keeps the pair term finite for two particles at the same place (the issue's
+//   diagnosis met a NaN without it), as in the artificial viscosity's mu_ij (eq. 25).
+// - psi_ij is symmetric in i, j and grad_i W_ij antisymmetric, so the pair contributions to
+//   V_i D_i and V_j D_j cancel: sum_i V_i D_i = 0 to round-off (the volume-weighted density
+//   "content" is conserved; the mass m_i is constant anyway).
+// - The gradient: Antuono et al. renormalise with L_i = [sum_j V_j (x_j - x_i) (x) grad_i W_ij]^-1.
+//   Here G_ij is the code's mixed kernel-gradient correction (correction/gradient_correction.hpp,
+//   Bonet and Lok 1999), which is exact for linear fields in the same way and carries the
+//   correction's fallback to the Shepard gradient where the matrix degenerates (free surface
+//   filaments, isolated particles); the corrected formulations have G_ij already, standard SPH
+//   computes it only when the term is on. Where the correction falls back the gradient is only
+//   zero-order consistent and the term no longer vanishes on a linear field there; that is
+//   where Antuono et al.'s own L_i is ill-conditioned as well.
+// - h is the smoothing length (the kernel support is 2h), as in Antuono et al.
+//
+// The term is compiled into a formulation's pair loop only when switched on (a template flag),
+// so a formulation without it evaluates nothing extra and its results are unchanged.
+#pragma once
+
+#include <span>
+#include <type_traits>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "molsph/correction/gradient_correction.hpp"
+#include "molsph/neighbour/neighbour_list.hpp"
+#include "molsph/physics/sph_model.hpp"
+
+namespace molsph {
+
+template <int Dim>
+class DensityDiffusionAntuono2010 {
+ public:
+  using Vector = Eigen::Matrix<double, Dim, 1>;
+
+  explicit DensityDiffusionAntuono2010(const SphModel<Dim>& model)
+      : coefficient_(model.delta * model.h * model.eos.c0()), eta2_(model.eta2_factor * model.h * model.h),
+        gradient_(Dim, model.particles()) {}
+
+  /// delta h c0, the factor of D_i.
+  [[nodiscard]] double coefficient() const { return coefficient_; }
+
+  /// <grad rho>^L_i = sum_j V_j (rho_j - rho_i) G_ij for every particle, from the corrected
+  /// gradients of the last pass (`corrected[i](W_ij, grad_i W_ij)` = G_ij). Must run before the
+  /// pair loop, which reads the gradient of both particles of a pair.
+  template <class Kernel, class State>
+  void prepare(const Kernel& kernel, const State& y, const NeighbourList& nl, const Eigen::VectorXd& volume,
+               const std::vector<CorrectedGradient<Dim>>& corrected) {
+    const long n = y.particles();
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < n; ++i) {
+      const CorrectedGradient<Dim>& g = corrected[static_cast<std::size_t>(i)];
+      const auto xi = y.x.col(i);
+      Vector sum = Vector::Zero();
+      for (long s = nl.begin(i); s < nl.end(i); ++s) {
+        const long j = nl.indices[static_cast<std::size_t>(s)];
+        const Vector dx = xi - y.x.col(j);
+        const double r = dx.norm();
+        sum += (volume[j] * (y.rho[j] - y.rho[i])) * g(kernel.value(r), kernel.gradient_factor(r) * dx);
+      }
+      gradient_.col(i) = sum;
+    }
+  }
+
+  /// V_j psi_ij . grad_i W_ij, the pair's part of D_i / (delta h c0); dx = x_i - x_j, r2 = |dx|^2,
+  /// grad_w = grad_i W_ij. Symmetric psi_ij times antisymmetric grad_i W_ij: conservative.
+  template <class State>
+  [[nodiscard]] double pair(const State& y, long i, long j, const Vector& dx, double r2, const Vector& grad_w,
+                            double volume_j) const {
+    // x_j - x_i = -dx.
+    const Vector psi =
+        (-2.0 * (y.rho[j] - y.rho[i]) / (r2 + eta2_)) * dx - (gradient_.col(i) + gradient_.col(j));
+    return volume_j * psi.dot(grad_w);
+  }
+
+  /// The renormalised density gradients of the last prepare().
+  [[nodiscard]] const Eigen::Matrix<double, Dim, Eigen::Dynamic>& density_gradients() const { return gradient_; }
+
+ private:
+  double coefficient_, eta2_;
+  Eigen::Matrix<double, Dim, Eigen::Dynamic> gradient_;
+};
+
+/// The empty stand-in a formulation holds when the term is off (nothing stored, nothing run).
+struct NoDensityDiffusion {
+  template <class Model>
+  explicit NoDensityDiffusion(const Model& /*model*/) {}
+};
+
+/// The term with its own gradient correction, for a formulation that has no corrected gradient
+/// of its own (standard SPH): the correction pass runs only when the term is on.
+template <int Dim, class Kernel>
+class DensityDiffusionWithCorrection {
+ public:
+  explicit DensityDiffusionWithCorrection(const SphModel<Dim>& model)
+      : term_(model), correction_(Kernel(model.h), FallbackBlend(model.correction_threshold)),
+        volume_(model.particles()), gradient_(static_cast<std::size_t>(model.particles())) {}
+
+  template <class State>
+  void prepare(const SphModel<Dim>& model, const State& y, const NeighbourList& nl) {
+    const long n = y.particles();
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < n; ++i) volume_[i] = model.mass[i] / y.rho[i];
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < n; ++i) {
+      const std::span<const ParticleIndex> list(nl.indices.data() + nl.begin(i),
+                                                static_cast<std::size_t>(nl.end(i) - nl.begin(i)));
+      gradient_[static_cast<std::size_t>(i)] = correction_.at(y.x.col(i), list, y.x, volume_);
+    }
+    term_.prepare(correction_.kernel(), y, nl, volume_, gradient_);
+  }
+
+  [[nodiscard]] const DensityDiffusionAntuono2010<Dim>& term() const { return term_; }
+  [[nodiscard]] const Eigen::VectorXd& volume() const { return volume_; }
+
+ private:
+  DensityDiffusionAntuono2010<Dim> term_;
+  GradientCorrection<Dim, Kernel> correction_;
+  Eigen::VectorXd volume_;
+  std::vector<CorrectedGradient<Dim>> gradient_;
+};
+
+template <int Dim, bool On>
+using DensityDiffusionTerm = std::conditional_t<On, DensityDiffusionAntuono2010<Dim>, NoDensityDiffusion>;
+
+}  // namespace molsph
