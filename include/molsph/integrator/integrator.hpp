@@ -92,7 +92,10 @@ class Integrator {
                    double t_out) const;
 
  private:
+  /// Steps an adaptive stepper may stay below the floor at its start (see accept_step).
+  static constexpr long kFloorGrace = 1000;
   StepObserver observer_;
+  mutable bool floor_armed_ = false;  // accept_step: a step reached the floor, or the grace ended
 };
 
 }  // namespace molsph
