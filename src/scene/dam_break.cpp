@@ -265,12 +265,18 @@ double DamBreakScene::default_t_end() const {
 
 void DamBreakScene::declare_parameters(ParameterSet& p) const {
   const DamBreakGeometry d;
-  p.declare_real("column_width", d.column_width, 0.0, 1.0e4, "water column width L, m");
-  p.declare_real("column_height", d.column_height, 0.0, 1.0e4, "water column height H, m");
-  p.declare_real("tank_length", d.tank_length, 0.0, 1.0e4, "tank length from the back to the far wall, m");
-  p.declare_real("tank_height", d.tank_height, 0.0, 1.0e4, "height of the tank walls, m (open top)");
-  p.declare_real("dx", d.dx, 0.0, 1.0e3, "particle spacing, m; must divide column_width and column_height");
-  p.declare_real("gravity", kDefaultGravity, 0.0, 1.0e3, "gravitational acceleration g, m/s^2 (along -y)");
+  p.declare_real("column_width", d.column_width, 0.0, 1.0e4, "water column width L, m",
+                 ParameterSet::Bounds::open_min);
+  p.declare_real("column_height", d.column_height, 0.0, 1.0e4, "water column height H, m",
+                 ParameterSet::Bounds::open_min);
+  p.declare_real("tank_length", d.tank_length, 0.0, 1.0e4, "tank length from the back to the far wall, m",
+                 ParameterSet::Bounds::open_min);
+  p.declare_real("tank_height", d.tank_height, 0.0, 1.0e4, "height of the tank walls, m (open top)",
+                 ParameterSet::Bounds::open_min);
+  p.declare_real("dx", d.dx, 0.0, 1.0e3, "particle spacing, m; must divide column_width and column_height",
+                 ParameterSet::Bounds::open_min);
+  p.declare_real("gravity", kDefaultGravity, 0.0, 1.0e3, "gravitational acceleration g, m/s^2 (along -y)",
+                 ParameterSet::Bounds::open_min);
   p.declare_real("rho0", 1000.0, 1.0e-3, 1.0e5, "reference density, kg/m^3");
   p.declare_real("gamma", 7.0, 1.0, 10.0, "Tait exponent gamma");
   p.declare_real("c0_factor", 10.0, 0.1, 1.0e3,
@@ -284,7 +290,8 @@ void DamBreakScene::declare_parameters(ParameterSet& p) const {
                    "count (only counted in series.csv: penetrated, escaped)");
   if (slope_) {
     p.declare_real("slope_start", d.slope_start, 0.0, 1.0e4, "x of the slope's foot, m (>= column_width)");
-    p.declare_real("slope_angle_deg", d.slope_angle_deg, 0.0, 90.0, "slope inclination, degrees, in (0, 90)");
+    p.declare_real("slope_angle_deg", d.slope_angle_deg, 0.0, 90.0, "slope inclination, degrees, in (0, 90)",
+                   ParameterSet::Bounds::open);
   }
   // Formulation defaults for these scenes (paper/dam_break.md): artificial viscosity alpha = 0.1,
   // ten times the paper's "typical" 0.01 (sec. 5.1), beta = 0, and the paper's XSPH

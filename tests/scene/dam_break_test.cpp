@@ -80,24 +80,25 @@ long column_index(const std::vector<std::string>& header, const std::string& nam
 BOOST_AUTO_TEST_SUITE(dam_break)
 
 // Every invalid geometry is refused with an InputError that names the problem; the ParameterSet
-// refuses negative sizes by their declared range before the geometry is even assembled.
+// refuses negative and zero sizes by their declared range (open at 0: what --help prints)
+// before the geometry is even assembled.
 BOOST_AUTO_TEST_CASE(invalid_geometry_is_refused) {
   BOOST_TEST(refused(false, {"column_width=-1"}, "column_width=-1 is out of range"));
   BOOST_TEST(refused(false, {"dx=-0.01"}, "dx=-0.01 is out of range"));
-  BOOST_TEST(refused(false, {"column_width=0"}, "column_width must be positive"));
-  BOOST_TEST(refused(false, {"tank_height=0"}, "tank_height must be positive"));
+  BOOST_TEST(refused(false, {"column_width=0"}, "column_width=0 is out of range (0, 10000]"));
+  BOOST_TEST(refused(false, {"tank_height=0"}, "tank_height=0 is out of range (0, 10000]"));
   BOOST_TEST(refused(false, {"column_width=5"}, "column_width = 5 > tank_length = 4"));
   BOOST_TEST(refused(false, {"column_height=9"}, "column_height = 9 > tank_height = 8"));
   BOOST_TEST(refused(false, {"dx=0.03"}, "must divide column_width"));
   BOOST_TEST(refused(false, {"dx=0.02", "lj_r0=0.005"}, "lj_r0 = 0.005 must be at least dx/2"));
-  BOOST_TEST(refused(false, {"gravity=0"}, "gravity must be positive"));
+  BOOST_TEST(refused(false, {"gravity=0"}, "gravity=0 is out of range (0, 1000]"));
   // A lattice of 2e10 particles is refused from its size alone: nothing is allocated first.
   BOOST_TEST(refused(false, {"dx=0.00001"}, "more than"));
   // The slope: downstream of the column, inside the tank, rising but not vertical.
   BOOST_TEST(refused(true, {"slope_start=0.5"}, "slope_start = 0.5 must lie in [column_width, tank_length)"));
   BOOST_TEST(refused(true, {"slope_start=4"}, "slope_start = 4 must lie in"));
-  BOOST_TEST(refused(true, {"slope_angle_deg=0"}, "slope_angle_deg must be in (0, 90)"));
-  BOOST_TEST(refused(true, {"slope_angle_deg=90"}, "slope_angle_deg must be in (0, 90)"));
+  BOOST_TEST(refused(true, {"slope_angle_deg=0"}, "slope_angle_deg=0 is out of range (0, 90)"));
+  BOOST_TEST(refused(true, {"slope_angle_deg=90"}, "slope_angle_deg=90 is out of range (0, 90)"));
   BOOST_TEST(refused(true, {"slope_angle_deg=80"}, "the slope leaves the tank"));  // 2 tan 80 = 11.3 m > 8 m
   BOOST_TEST(refused(true, {"slope_angle_deg=60", "tank_height=3"}, "the slope leaves the tank"));  // 3.46 > 3
 }

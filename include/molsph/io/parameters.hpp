@@ -18,19 +18,22 @@ long parse_integer(const std::string& text, const std::string& what);
 class ParameterSet {
  public:
   enum class Kind { real, integer, choice };
+  /// Which ends of a real range are allowed: [min, max], (min, max] or (min, max).
+  enum class Bounds { closed, open_min, open };
   struct Parameter {
     std::string key;
     Kind kind = Kind::real;
     std::string value;          // current value, as text
     std::string default_value;  // as text
     std::string description;
-    double min = 0.0, max = 0.0;      // inclusive range for real / integer
+    double min = 0.0, max = 0.0;      // range for real / integer, inclusive unless `bounds` says
     std::vector<std::string> choices; // for choice
     bool set_by_user = false;
+    Bounds bounds = Bounds::closed;
   };
 
   void declare_real(const std::string& key, double default_value, double min, double max,
-                    const std::string& description);
+                    const std::string& description, Bounds bounds = Bounds::closed);
   void declare_integer(const std::string& key, long default_value, long min, long max,
                        const std::string& description);
   void declare_choice(const std::string& key, const std::string& default_value,
@@ -38,7 +41,8 @@ class ParameterSet {
   /// Changes the default of an already declared key (a scene tuning a formulation's default).
   void set_default(const std::string& key, const std::string& value);
 
-  /// Sets a value from text, validating type and range; throws InputError naming key and value.
+  /// Sets a value from text, validating type and range, and keeps it in its normal form (a
+  /// number as its shortest round-trip text); throws InputError naming key and value.
   void set(const std::string& key, const std::string& value);
   /// Parses "KEY=VALUE" and sets it.
   void set_assignment(const std::string& assignment);
@@ -56,7 +60,10 @@ class ParameterSet {
  private:
   [[nodiscard]] const Parameter& find(const std::string& key) const;
   Parameter& find(const std::string& key);
-  void validate(const Parameter& p, const std::string& value) const;
+  /// The value's normal text after validating it.
+  [[nodiscard]] std::string normalised(const Parameter& p, const std::string& value) const;
+  /// "[min, max]", "(min, max]", "(min, max)" or "{a, b}": the range as it is enforced.
+  [[nodiscard]] static std::string range_text(const Parameter& p);
   std::vector<Parameter> params_;
   std::map<std::string, std::size_t> index_;
 };
