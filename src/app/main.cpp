@@ -1,11 +1,18 @@
 // molsph: the command-line front end. Parses flags into RunOptions and hands them to the
 // driver; every listing is generated from the registries of scenes, formulations, integrators
-// and kernels. Exit status: 0 ok, 1 unstable or failed run, 2 bad input (a refused checkpoint
-// too), 128 + N when interrupted by signal N (SIGINT, SIGTERM) after writing every output and a
-// checkpoint.
+// and kernels. Exit status: 0 ok, 1 unstable or failed run (out of memory, disk full: status
+// error), 2 bad input refused before anything is written (a refused checkpoint, a folder in use
+// by another run too), 128 + N when interrupted by signal N (SIGINT, SIGTERM, SIGHUP) after
+// writing every output it could and a checkpoint.
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -14,6 +21,7 @@
 
 #include "molsph/core/error.hpp"
 #include "molsph/driver/run.hpp"
+#include "molsph/driver/run_options.hpp"
 #include "molsph/formulation/registry.hpp"
 #include "molsph/integrator/registry.hpp"
 #include "molsph/io/config_file.hpp"
@@ -43,24 +51,26 @@ run options:
   --rtol R               adaptive error control (tables with an embedding, cvode-adams; default 1e-6)
   --atol A               absolute tolerance relative to the scene's scales (default = rtol)
   --atol-v/--atol-x/--atol-rho V   absolute tolerance of one block, in its own units
-  --max-dt DT, --initial-dt DT     adaptive step bounds
-  --controller NAME      ERKStep step controller: pid, pi, i, explicit-gustafsson,
-                         implicit-gustafsson, imex-gustafsson (default: SUNDIALS' PID)
-  --min-dt DT            step floor: a step below it ends the run as unstable (default 1e-9 t_end)
+  --max-dt DT, --initial-dt DT     adaptive step bounds (with --rtol or cvode-adams)
+  --controller NAME      ERKStep/ARKStep step controller (not cvode-adams): pid, pi, i,
+                         explicit-gustafsson, implicit-gustafsson, imex-gustafsson (default: PID)
+  --min-dt DT            step floor, below t_end and below --dt: a step under it ends the run as
+                         unstable (default 1e-9 t_end; adaptive steps once one has reached it)
   --max-steps N          step limit (default 5e7)
   --t-end T              end time, s (default: the scene's)
   --output DIR           output folder (default molsph-output)
-  --output-every DT      output interval, s (default t_end/100)
+  --output-every DT      output interval, s (default t_end/100; at most 100000 outputs a run)
   --set KEY=VALUE        scene or formulation parameter (repeatable)
-  --config FILE          TOML file: top-level KEY = VALUE as --set, a [run] table with the options
+  --config FILE          TOML file (regular, at most 1 MiB): top-level KEY = VALUE as --set, a [run] table with the options
                          above (scene, formulation, integrator, dt, t_end, ...); flags override it.
                          Every run writes DIR/config.toml, which reruns it exactly.
   --neighbours NAME      cell-list (default), nanoflann or brute-force
   --skin S               Verlet-list skin as a fraction of the support 2h (default 0.1; 0: search every evaluation)
-  --threads N            OpenMP threads for the right-hand side (default 1)
+  --threads N            OpenMP threads for the right-hand side, 1-1024 (default 1); more than
+                         the machine's hardware threads are capped to those, with a note
   --vtk on|off           ParaView output: DIR/particles.pvd + DIR/vtk/*.vtp (default on)
   --checkpoint-every DT  write DIR/checkpoint every DT of simulated time, s (default: only when
-                         SIGINT or SIGTERM end the run, which always write one)
+                         SIGINT, SIGTERM or SIGHUP end the run, which always write one)
   --quiet                no progress output
 
 checkpoints and resume:
@@ -71,8 +81,14 @@ checkpoints and resume:
   an uninterrupted run would; the SUNDIALS tables count one more rhs evaluation per resume.
   Adaptive runs (--rtol, cvode-adams) restart the stepper with the last step as the first one:
   the result agrees with an uninterrupted run within the tolerance, not bit for bit. A
-  missing, truncated or corrupt checkpoint, or one of another format, molsph version or commit,
-  scene or run, is refused (exit 2).
+  missing, truncated or corrupt checkpoint (a field out of the CLI's ranges or unlike
+  DIR/config.toml included), a non-regular one or one over 8 GiB, or one of another format,
+  molsph version or commit, scene or run, is refused (exit 2) before anything is written.
+
+output folder:
+  One run at a time: DIR/molsph.lock holds the PID of the run using DIR; another run or resume
+  there is refused (exit 2); a lock left by a dead process is taken over. A new run removes the
+  files of an earlier run in DIR that it would not rewrite (checkpoint, VTK files).
 )";
 
 std::string next_value(const std::vector<std::string>& args, std::size_t& k) {
@@ -144,6 +160,25 @@ void print_list() {
   fmt::print("\nneighbour searches:\n  cell-list\n  nanoflann\n  brute-force\n");
 }
 
+/// The run's last lines. The run's outcome is in its files and exit status: a reader that has
+/// gone (a closed pipe, SIGPIPE ignored for run and resume) must not change it.
+void report(const std::string& line, const std::string& message) {
+  try {
+    fmt::print("{}\n", line);
+    std::fflush(stdout);
+  } catch (const std::exception&) {
+  }
+  try {
+    if (!message.empty()) fmt::print(stderr, "molsph: {}\n", escaped_line(message));
+  } catch (const std::exception&) {
+  }
+}
+
+int exit_status(const RunResult& r) {
+  if (r.status == "interrupted") return 128 + r.signal;
+  return r.status == "ok" ? 0 : 1;
+}
+
 int run_command(const std::vector<std::string>& raw_args, const std::string& command_line) {
   const std::vector<std::string> args = expand_config(raw_args);
   if (args.size() < 2 || args[1].starts_with("-")) {
@@ -203,9 +238,8 @@ int run_command(const std::vector<std::string>& raw_args, const std::string& com
   }
   if (static_cast<int>(dt_given) + static_cast<int>(cfl_given) + static_cast<int>(rtol_given) > 1)
     throw InputError("give at most one of --dt, --cfl and --rtol");
-  if ((o.atol || o.atol_velocity || o.atol_position || o.atol_density || o.step.max_dt > 0 ||
-       o.step.initial_dt > 0 || o.step.controller >= 0) && !rtol_given)
-    throw InputError("--atol, --max-dt, --initial-dt and --controller need --rtol (adaptive stepping)");
+  // --atol, --max-dt, --initial-dt and --controller need adaptive stepping (--rtol or an
+  // adaptive-only integrator): the driver checks that, for config files and checkpoints too.
   o.step.mode = dt_given ? StepControl::Mode::fixed
                          : rtol_given ? StepControl::Mode::adaptive : StepControl::Mode::cfl;
   // An adaptive-only method (cvode-adams) with no step flag runs at the default rtol.
@@ -213,10 +247,10 @@ int run_command(const std::vector<std::string>& raw_args, const std::string& com
     o.step.mode = StepControl::Mode::adaptive;
 
   const RunResult r = run_simulation(o);
-  fmt::print("{}: {} at t = {:.6g} s; outputs in {}\n", r.status, o.scene, r.t_reached, o.output.string());
-  if (!r.message.empty()) fmt::print(stderr, "molsph: {}\n", r.message);
-  if (r.status == "interrupted") return 128 + r.signal;
-  return r.status == "ok" ? 0 : 1;
+  report(fmt::format("{}: {} at t = {:.6g} s; outputs in {}", r.status, o.scene, r.t_reached,
+                     escaped_line(o.output.string())),
+         r.message);
+  return exit_status(r);
 }
 
 /// `resume DIR [--quiet]`: continues the run in DIR from DIR/checkpoint.
@@ -233,16 +267,27 @@ int resume_command(const std::vector<std::string>& args) {
   }
   if (dir.empty()) throw InputError("resume needs the run's output folder: molsph resume DIR");
   const RunResult r = resume_simulation(dir, quiet);
-  fmt::print("{}: resumed run at t = {:.6g} s; outputs in {}\n", r.status, r.t_reached, dir);
-  if (!r.message.empty()) fmt::print(stderr, "molsph: {}\n", r.message);
-  if (r.status == "interrupted") return 128 + r.signal;
-  return r.status == "ok" ? 0 : 1;
+  report(fmt::format("{}: resumed run at t = {:.6g} s; outputs in {}", r.status, r.t_reached, escaped_line(dir)),
+         r.message);
+  return exit_status(r);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A closed stdin, stdout or stderr would hand its number to the next file opened (an output
+  // file would then receive the status line): keep them open, on /dev/null.
+  for (int fd = 0; fd <= 2; ++fd)
+    if (::fcntl(fd, F_GETFD) < 0 && errno == EBADF) {
+      const int null = ::open("/dev/null", O_RDWR);
+      if (null >= 0 && null != fd) {
+        ::dup2(null, fd);
+        ::close(null);
+      }
+    }
   const std::vector<std::string> args(argv + 1, argv + argc);
+  // A run's outcome must not depend on whether its reader is still there (`molsph run ... | head`).
+  if (!args.empty() && (args[0] == "run" || args[0] == "resume")) std::signal(SIGPIPE, SIG_IGN);
   std::string command_line = "molsph";
   for (const auto& a : args) command_line += " " + a;
   try {
@@ -262,8 +307,12 @@ int main(int argc, char** argv) {
     if (args[0] == "resume") return resume_command(args);
     throw InputError(fmt::format("unknown command '{}' (use list, run or resume)", args[0]));
   } catch (const InputError& e) {
-    fmt::print(stderr, "molsph: error: {}\n", e.what());
+    fmt::print(stderr, "molsph: error: {}\n", escaped_line(e.what()));
     return 2;
+  } catch (const std::bad_alloc&) {
+    // Before the output folder exists (a run that ran out of memory later says so in its summary).
+    std::fputs("molsph: error: out of memory (std::bad_alloc) setting up the run\n", stderr);
+    return 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "molsph: internal error: {}\n", e.what());
     return 1;

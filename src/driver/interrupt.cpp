@@ -6,7 +6,8 @@ namespace molsph {
 namespace {
 
 volatile std::sig_atomic_t g_signal = 0;
-struct sigaction g_old_int, g_old_term;
+constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP};
+struct sigaction g_old[3];
 
 extern "C" void record_signal(int sig) { g_signal = sig; }
 
@@ -17,13 +18,11 @@ InterruptGuard::InterruptGuard() {
   struct sigaction sa {};
   sa.sa_handler = record_signal;
   sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &g_old_int);
-  sigaction(SIGTERM, &sa, &g_old_term);
+  for (int k = 0; k < 3; ++k) sigaction(kSignals[k], &sa, &g_old[k]);
 }
 
 InterruptGuard::~InterruptGuard() {
-  sigaction(SIGINT, &g_old_int, nullptr);
-  sigaction(SIGTERM, &g_old_term, nullptr);
+  for (int k = 0; k < 3; ++k) sigaction(kSignals[k], &g_old[k], nullptr);
 }
 
 int InterruptGuard::received() { return g_signal; }

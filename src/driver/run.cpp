@@ -5,8 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
-#include <iterator>
+#include <new>
 #include <limits>
 #include <nanoflann.hpp>
 #include <system_error>
@@ -24,12 +23,15 @@
 #include "molsph/core/sundials_handles.hpp"
 #include "molsph/driver/interrupt.hpp"
 #include "molsph/driver/progress.hpp"
+#include "molsph/driver/run_options.hpp"
 #include "molsph/formulation/registry.hpp"
 #include "molsph/integrator/registry.hpp"
 #include "molsph/io/atomic_file.hpp"
 #include "molsph/io/checkpoint.hpp"
 #include "molsph/io/config_file.hpp"
+#include "molsph/io/input_file.hpp"
 #include "molsph/io/json_writer.hpp"
+#include "molsph/io/output_lock.hpp"
 #include "molsph/io/vtk_writer.hpp"
 #include "molsph/neighbour/registry.hpp"
 #include "molsph/scene/particle_order.hpp"
@@ -76,102 +78,6 @@ std::string final_csv(const ConstStateView<D>& y, const SphModel<D>& model, cons
   return out;
 }
 
-/// DIR/config.toml: everything this run resolved, in the form --config reads.
-std::string resolved_config(const RunOptions& o, const std::string& scene, const ParameterSet& params,
-                            const StepControl& step, double t_end, double output_every) {
-  std::string out = fmt::format(
-      "# molsph {} ({}): the resolved configuration of this run. Repeat it with\n"
-      "#   molsph run --config config.toml --output NEW_DIR\n# command line: {}\n\n",
-      MOLSPH_VERSION, MOLSPH_GIT_COMMIT, o.command_line);
-  for (const auto& p : params.all())
-    out += p.kind == ParameterSet::Kind::choice ? fmt::format("{} = {}\n", p.key, JsonObject::quote(p.value))
-                                                : fmt::format("{} = {}\n", p.key, p.value);
-  out += fmt::format("\n[run]\nscene = \"{}\"\nformulation = \"{}\"\nintegrator = \"{}\"\nkernel = \"{}\"\n"
-                     "neighbours = \"{}\"\nskin = {}\nt_end = {}\noutput_every = {}\nthreads = {}\nmin_dt = {}\n"
-                     "max_steps = {}\nvtk = {}\n",
-                     scene, o.formulation, o.integrator, o.kernel, o.neighbour_search, o.neighbour_skin, t_end,
-                     output_every, o.threads, step.min_dt, step.max_steps, o.vtk ? "true" : "false");
-  if (o.checkpoint_every) out += fmt::format("checkpoint_every = {}\n", *o.checkpoint_every);
-  switch (step.mode) {
-    case StepControl::Mode::fixed: out += fmt::format("dt = {}\n", step.dt); break;
-    case StepControl::Mode::cfl: out += fmt::format("cfl = {}\n", step.cfl); break;
-    case StepControl::Mode::adaptive:
-      out += fmt::format("rtol = {}\natol_v = {}\natol_x = {}\natol_rho = {}\n", step.rtol, step.atol_velocity,
-                         step.atol_position, step.atol_density);
-      if (step.max_dt > 0.0) out += fmt::format("max_dt = {}\n", step.max_dt);
-      if (step.initial_dt > 0.0) out += fmt::format("initial_dt = {}\n", step.initial_dt);
-      if (step.controller >= 0) out += fmt::format("controller = \"{}\"\n", kControllerNames[step.controller]);
-      break;
-  }
-  return out;
-}
-
-/// The resolved run options as a checkpoint keeps them, key -> text. Numbers are written in
-/// their shortest round-trip form, so they read back bit for bit; "set" repeats, one per key.
-std::vector<std::pair<std::string, std::string>> encode_options(const RunOptions& o, const std::string& scene,
-                                                                const ParameterSet& params, const StepControl& s,
-                                                                double t_end, double output_every) {
-  const auto num = [](double v) { return fmt::format("{}", v); };
-  std::vector<std::pair<std::string, std::string>> out = {
-      {"scene", scene}, {"formulation", o.formulation}, {"integrator", o.integrator}, {"kernel", o.kernel},
-      {"neighbours", o.neighbour_search}, {"skin", num(o.neighbour_skin)},
-      {"mode", s.mode == StepControl::Mode::fixed ? "fixed" : s.mode == StepControl::Mode::cfl ? "cfl" : "adaptive"},
-      {"dt", num(s.dt)}, {"cfl", num(s.cfl)}, {"rtol", num(s.rtol)}, {"atol_v", num(s.atol_velocity)},
-      {"atol_x", num(s.atol_position)}, {"atol_rho", num(s.atol_density)}, {"max_dt", num(s.max_dt)},
-      {"initial_dt", num(s.initial_dt)}, {"controller", fmt::format("{}", s.controller)}, {"min_dt", num(s.min_dt)},
-      {"max_steps", fmt::format("{}", s.max_steps)}, {"t_end", num(t_end)}, {"output_every", num(output_every)},
-      {"threads", fmt::format("{}", o.threads)}, {"vtk", o.vtk ? "on" : "off"},
-      {"checkpoint_every", o.checkpoint_every ? num(*o.checkpoint_every) : ""}, {"command_line", o.command_line}};
-  for (const auto& p : params.all()) out.emplace_back("set", p.key + "=" + p.value);
-  return out;
-}
-
-/// The RunOptions a checkpoint's options describe (the inverse of encode_options).
-RunOptions decode_options(const Checkpoint& c, const std::string& source) {
-  RunOptions o;
-  o.min_dt_given = true;
-  const auto num = [&](const std::string& key, const std::string& v) {
-    char* end = nullptr;
-    const double x = std::strtod(v.c_str(), &end);
-    if (v.empty() || *end != '\0') throw InputError(fmt::format("checkpoint '{}' has a malformed {} '{}'", source, key, v));
-    return x;
-  };
-  std::string mode;
-  for (const auto& [k, v] : c.options) {
-    if (k == "scene") o.scene = v;
-    else if (k == "formulation") o.formulation = v;
-    else if (k == "integrator") o.integrator = v;
-    else if (k == "kernel") o.kernel = v;
-    else if (k == "neighbours") o.neighbour_search = v;
-    else if (k == "skin") o.neighbour_skin = num(k, v);
-    else if (k == "mode") mode = v;
-    else if (k == "dt") o.step.dt = num(k, v);
-    else if (k == "cfl") o.step.cfl = num(k, v);
-    else if (k == "rtol") o.step.rtol = num(k, v);
-    else if (k == "atol_v") o.atol_velocity = num(k, v);
-    else if (k == "atol_x") o.atol_position = num(k, v);
-    else if (k == "atol_rho") o.atol_density = num(k, v);
-    else if (k == "max_dt") o.step.max_dt = num(k, v);
-    else if (k == "initial_dt") o.step.initial_dt = num(k, v);
-    else if (k == "controller") o.step.controller = static_cast<int>(num(k, v));
-    else if (k == "min_dt") o.step.min_dt = num(k, v);
-    else if (k == "max_steps") o.step.max_steps = static_cast<long>(num(k, v));
-    else if (k == "t_end") o.t_end = num(k, v);
-    else if (k == "output_every") o.output_every = num(k, v);
-    else if (k == "threads") o.threads = static_cast<int>(num(k, v));
-    else if (k == "vtk") o.vtk = v == "on";
-    else if (k == "checkpoint_every") { if (!v.empty()) o.checkpoint_every = num(k, v); }
-    else if (k == "command_line") o.command_line = v;
-    else if (k == "set") o.assignments.push_back(v);
-    else throw InputError(fmt::format("checkpoint '{}' has an unknown option '{}'", source, k));
-  }
-  if (mode == "fixed") o.step.mode = StepControl::Mode::fixed;
-  else if (mode == "cfl") o.step.mode = StepControl::Mode::cfl;
-  else if (mode == "adaptive") o.step.mode = StepControl::Mode::adaptive;
-  else throw InputError(fmt::format("checkpoint '{}' has an unknown step mode '{}'", source, mode));
-  return o;
-}
-
 }  // namespace
 
 std::string scene_help(const std::string& scene_name, const std::string& formulation) {
@@ -183,9 +89,25 @@ std::string scene_help(const std::string& scene_name, const std::string& formula
 
 namespace {
 
+/// A new run in a folder used before removes the files of the earlier run that it might not
+/// rewrite (a checkpoint, VTK files when --vtk off or fewer outputs): a folder never mixes two
+/// runs. Only molsph's own names are touched; a user's other files stay.
+void remove_earlier_run(const std::filesystem::path& dir) {
+  std::error_code ec;
+  for (const char* name : {"checkpoint", "particles.pvd", "final.csv", "series.csv"})
+    std::filesystem::remove(dir / name, ec);
+  for (const auto& e : std::filesystem::directory_iterator(dir / "vtk", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.starts_with("particles_") && name.ends_with(".vtp")) std::filesystem::remove(e.path(), ec);
+  }
+}
+
 /// A run from t = 0 (from == nullptr) or continued from a checkpoint.
 RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
   const auto wall_start = std::chrono::steady_clock::now();
+  // First of all, so that a signal at any moment from here on ends the run cleanly (before its
+  // first step: at that step, or with nothing written if the run is refused).
+  const InterruptGuard interrupts;
 
   // Validate everything before any particle is made.
   const Scene& scene = find_scene(o.scene);
@@ -194,36 +116,25 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
   auto search = make_neighbour_search<D>(o.neighbour_search);
   with_kernel<D>(o.kernel, [](auto*) { return 0; });
   const double t_end = o.t_end.value_or(scene.default_t_end());
-  if (!(t_end > 0.0)) throw InputError(fmt::format("--t-end must be positive, got {}", t_end));
   const double output_every = o.output_every.value_or(t_end / 100.0);
-  if (!(output_every > 0.0)) throw InputError(fmt::format("--output-every must be positive, got {}", output_every));
-  if (o.threads < 1) throw InputError(fmt::format("--threads must be at least 1, got {}", o.threads));
-  if (o.checkpoint_every && !(std::isfinite(*o.checkpoint_every) && *o.checkpoint_every > 0.0))
-    throw InputError(fmt::format("--checkpoint-every must be a positive number of simulated seconds, got {}",
-                                 *o.checkpoint_every));
+  validate_options(o, t_end, output_every);
+  if (from) validate_checkpoint_fields(*from, t_end, output_every, o.vtk, (o.output / "checkpoint").string());
+  // More threads than the hardware runs only slow the run down (and libgomp aborts when it
+  // cannot create them); results do not depend on the count (core/parallel.hpp).
+  const int threads = std::min(o.threads, hardware_threads());
+  if (threads < o.threads && !o.quiet)
+    fmt::print(stderr, "molsph: note: --threads {} capped at the {} hardware threads of this machine\n", o.threads,
+               threads);
 #ifdef MOLSPH_HAVE_OPENMP
-  omp_set_num_threads(o.threads);
+  omp_set_num_threads(threads);
 #endif
 
-  if (const IntegratorInfo* info = find_integrator(o.integrator)) {
-    const bool adaptive = o.step.mode == StepControl::Mode::adaptive;
-    if (adaptive && !info->adaptive)
-      throw InputError(fmt::format("integrator '{}' has no embedded error estimate: give --dt or --cfl", o.integrator));
-    if (!adaptive && !info->fixed_step)
-      throw InputError(fmt::format("integrator '{}' is adaptive only: give --rtol, not --dt or --cfl", o.integrator));
-  }
   const auto summary_path = o.output / "summary.json";
   const auto series_path = o.output / "series.csv";
   const auto final_path = o.output / "final.csv";
   const auto checkpoint_path = o.output / "checkpoint";
 
   SceneSetup setup = scene.build(params);  // refuses invalid geometry before any output exists
-  std::error_code ec;
-  std::filesystem::create_directories(o.output, ec);
-  if (ec) throw InputError(fmt::format("cannot create output folder '{}': {}", o.output.string(), ec.message()));
-  // A process killed while writing leaves NAME.tmpPID beside the whole NAME: never part of a run.
-  remove_stale_temporaries(o.output);
-  remove_stale_temporaries(o.output / "vtk");
   apply_formulation_parameters(params, *setup.model);
   const std::vector<long> ids = order_particles(setup, params);  // ids[k]: scene's number of particle k
   const long n = setup.model->particles();
@@ -257,11 +168,13 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
     step.atol_position = o.atol_position.value_or(a * setup.length_scale);
     step.atol_density = o.atol_density.value_or(a * setup.model->eos.rho0);
   }
+  const std::string config_text = resolved_config(o, scene.name(), params, step, t_end, output_every);
+  // The checkpoint's options must be the run its config.toml records (no field edited alone).
+  if (from && config_text != from->config)
+    throw InputError(fmt::format("checkpoint '{}' is corrupt: its options are not the run its configuration records",
+                                 checkpoint_path.string()));
 
-  // Outputs.
   SceneDiagnostics& diag = *setup.diagnostics;
-  // ParaView files, fluid and setup.boundary particles; a resumed run keeps those written before.
-  VtkWriter vtk(o.output, o.vtk, from ? from->vtk_files : std::vector<std::pair<double, std::string>>{});
   if (from) diag.restore_running_state(from->diagnostics);
   std::vector<std::string> columns = {"t"};
   for (const auto& c : diag.columns()) columns.push_back(c);
@@ -273,7 +186,27 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
       throw InputError(fmt::format("checkpoint '{}' holds series.csv rows of other columns than this run's",
                                    checkpoint_path.string()));
     series = from->series;
+    // The checked state and the integrator's carried state, before anything is written.
+    try {
+      system.check_state(from->t, y.data());
+    } catch (const UnstableError& e) {
+      throw InputError(fmt::format("checkpoint '{}' is corrupt: its state fails the check: {}",
+                                   checkpoint_path.string(), e.what()));
+    }
+    integrator->resume(system, from->t, y, step, from->integrator_state);
+    system.restore_rhs_evaluations(from->rhs_evaluations);
+    system.restore_neighbour_builds(from->neighbour_builds);
   }
+
+  // Outputs: the folder, its lock, then the first file (which proves the folder writable).
+  std::error_code ec;
+  std::filesystem::create_directories(o.output, ec);
+  if (ec) throw InputError(fmt::format("cannot create output folder '{}': {}", o.output.string(), ec.message()));
+  const OutputLock lock(o.output);
+  // A process killed while writing leaves NAME.tmpPID beside the whole NAME: never part of a run.
+  remove_stale_temporaries(o.output);
+  remove_stale_temporaries(o.output / "vtk");
+  if (!from) remove_earlier_run(o.output);
 
   RunResult result;
   result.status = "ok";
@@ -282,7 +215,7 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
   double integration_seconds = 0.0;
   const double integration_seconds_before = from ? from->integration_seconds : 0.0;
 
-  auto write_summary = [&](const std::string& status) {
+  auto summary_text = [&](const std::string& status) {
     const IntegratorStats st = integrator->stats();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     JsonObject j;
@@ -313,7 +246,7 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
         .add("neighbour_search", system.neighbour_lists().search().name())
         .add("neighbour_skin", o.neighbour_skin)
         .add("neighbour_builds", system.neighbour_lists().builds())
-        .add("threads", o.threads)
+        .add("threads", static_cast<long>(threads))
         .add("command_line", o.command_line)
         .add("git_commit", MOLSPH_GIT_COMMIT)
         .add("molsph_version", MOLSPH_VERSION)
@@ -324,8 +257,18 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
     JsonObject pj;
     for (const auto& p : params.all()) pj.add(p.key, p.value);
     j.add_object("parameters", pj);
-    write_file_atomically(summary_path, j.str() + "\n");
+    return j.str() + "\n";
   };
+  auto write_summary = [&](const std::string& status) { write_file_atomically(summary_path, summary_text(status)); };
+
+  try {
+    write_summary("running");
+    write_file_atomically(o.output / "config.toml", config_text);
+  } catch (const OutputError& e) {
+    throw InputError(e.what());  // nothing of the run is written yet: an unwritable folder
+  }
+  // ParaView files, fluid and setup.boundary particles; a resumed run keeps those written before.
+  VtkWriter vtk(o.output, o.vtk, from ? from->vtk_files : std::vector<std::pair<double, std::string>>{});
 
   auto record = [&](double t) {
     const ConstStateView<D> s(system.layout(), y.data());
@@ -343,8 +286,6 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
     t_good = t;
   };
 
-  const std::string config_text =
-      from ? from->config : resolved_config(o, scene.name(), params, step, t_end, output_every);
   const auto integration_start = std::chrono::steady_clock::now();
 
   // DIR/checkpoint of the state between two steps; series.csv holds the outputs before
@@ -361,6 +302,7 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
     c.t_end = t_end;
     c.next_output = next_output;
     c.rhs_evaluations = system.rhs_evaluations();
+    c.neighbour_builds = system.neighbour_lists().builds();
     c.integrator_state = integrator->save_state();
     c.state.assign(y.data(), y.data() + system.size());
     c.diagnostics = diag.running_state();
@@ -376,16 +318,14 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
   };
   if (from) result.checkpoint = checkpoint_path;  // the one resumed from stays until replaced
 
-  write_summary("running");  // also proves the folder is writable before the long part
-  write_file_atomically(o.output / "config.toml", config_text);
-  const InterruptGuard interrupts;
   ProgressLine progress(t_end, o.quiet);
   const auto output_time = [&](long k) { return std::min(t_end, static_cast<double>(k) * output_every); };
   const double every = o.checkpoint_every.value_or(std::numeric_limits<double>::infinity());
   const double t_start = from ? from->t : 0.0;
   double next_checkpoint = o.checkpoint_every ? every * (std::floor(t_start / every) + 1.0) : every;
-  long k_current = 0;          // the output the integrator is advancing to
-  bool checkpoint_due = false;  // a checkpoint time was passed on the step that reached the output
+  long k_current = from ? from->next_output - 1 : 0;  // the output the integrator is advancing to
+  bool between_outputs = false;  // the state is past output k_current - 1 and not at a recorded one
+  bool checkpoint_due = false;   // a checkpoint time was passed on the step that reached the output
   integrator->set_step_observer([&](double t, const IntegratorStats& st) {
     progress.update(t, st);
     if (const int sig = InterruptGuard::received()) throw Interrupted{sig};
@@ -396,23 +336,31 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
       else checkpoint_due = true;
     }
   });
+  // Something left unwritten (disk full) is named in the message; the run's status is error
+  // unless it already ended otherwise (interrupted keeps 128 + N: the signal is the outcome).
+  const auto unwritten = [&](const std::exception& e) {
+    result.message += (result.message.empty() ? "" : "; ") + std::string(e.what());
+    if (result.status == "ok") result.status = "error";
+  };
   try {
-    long first = 1;
-    if (from) {
-      system.check_state(from->t, y.data());
-      integrator->resume(system, from->t, y, step, from->integrator_state);
-      system.restore_rhs_evaluations(from->rhs_evaluations);
-      first = from->next_output;
-    } else {
+    const long first = from ? from->next_output : 1;
+    if (!from) {
       system.check_state(0.0, y.data());
       integrator->initialize(system, 0.0, y, step);
       record(0.0);
     }
     for (long k = first; output_time(k - 1) < t_end; ++k) {
+      // A signal that came before the first step or while the outputs were written.
+      if (const int sig = InterruptGuard::received()) throw Interrupted{sig};
+      if (integrator->stats().steps >= step.max_steps)
+        throw UnstableError(fmt::format("the step limit {} was reached at t = {:.6g} s, before t_end", step.max_steps,
+                                        integrator->time()));
       k_current = k;
       const double t_out = output_time(k);
+      between_outputs = true;
       integrator->advance_to(t_out);
       record(t_out);
+      between_outputs = false;
       if (t_out >= t_end) break;
       if (std::exchange(checkpoint_due, false)) write_checkpoint_now(k + 1);
       write_summary("running");
@@ -424,15 +372,21 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
     result.status = "interrupted";
     result.signal = i.signal;
     const double t = integrator->time();
-    if (t < output_time(k_current)) {
-      write_checkpoint_now(k_current);
-      record(t);
-    } else {
-      record(t);
-      write_checkpoint_now(k_current + 1);
-    }
     result.message = fmt::format("interrupted by signal {} at t = {:.6g} s; continue with: molsph resume {}",
                                  i.signal, t, o.output.string());
+    try {
+      if (!between_outputs) {
+        write_checkpoint_now(k_current + 1);  // at output k_current, already recorded
+      } else if (t < output_time(k_current)) {
+        write_checkpoint_now(k_current);
+        record(t);
+      } else {
+        record(t);
+        write_checkpoint_now(k_current + 1);
+      }
+    } catch (const std::exception& e) {
+      unwritten(e);
+    }
   } catch (const UnstableError& e) {
     result.status = "unstable";
     result.message = e.what();
@@ -443,6 +397,9 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
     t_failed = integrator->time();
   } catch (const InputError&) {
     throw;
+  } catch (const std::bad_alloc&) {
+    result.status = "error";
+    result.message = fmt::format("out of memory (std::bad_alloc) at t = {:.6g} s", integrator->time());
   } catch (const std::exception& e) {
     result.status = "error";
     result.message = e.what();
@@ -450,8 +407,21 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
   progress.finish();
   integration_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - integration_start).count();
   result.t_reached = t_good;
-  write_file_atomically(final_path, final_csv(ConstStateView<D>(system.layout(), last_good.data()), *setup.model, ids));
-  write_summary(result.status);
+  try {
+    write_file_atomically(final_path, final_csv(ConstStateView<D>(system.layout(), last_good.data()), *setup.model, ids));
+  } catch (const std::bad_alloc&) {
+    unwritten(std::runtime_error(fmt::format("out of memory writing '{}'", final_path.string())));
+  } catch (const std::exception& e) {
+    unwritten(e);
+  }
+  // The last summary must land, or the folder would claim a run still `running`: on a full disk
+  // a temporary beside the old summary may not fit, the old summary's own blocks do.
+  try {
+    write_summary(result.status);
+  } catch (const std::exception& e) {
+    unwritten(e);
+    overwrite_file(summary_path, summary_text(result.status));
+  }
   return result;
 }
 
@@ -467,8 +437,8 @@ RunResult resume_simulation(const std::filesystem::path& folder, bool quiet) {
                                  "with the version that wrote it",
                                  path.string(), c.molsph_version, c.git_commit, MOLSPH_VERSION, MOLSPH_GIT_COMMIT));
   // The folder's own record of its run: a checkpoint copied in from another run is refused.
-  if (std::ifstream f(folder / "config.toml"); f) {
-    const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  if (std::error_code ec; std::filesystem::exists(folder / "config.toml", ec)) {
+    const std::string text = read_input_file(folder / "config.toml", kMaxConfigBytes, "config file");
     if (text != c.config) {
       const ConfigFile run = parse_config(text, (folder / "config.toml").string());
       if (run.scene && *run.scene != c.scene)
@@ -482,6 +452,10 @@ RunResult resume_simulation(const std::filesystem::path& folder, bool quiet) {
   if (o.scene != c.scene)
     throw InputError(fmt::format("checkpoint '{}' is corrupt: scene '{}' in its header, '{}' in its options",
                                  path.string(), c.scene, o.scene));
+  if (o.formulation != c.formulation || make_integrator(o.integrator)->name() != c.integrator)
+    throw InputError(fmt::format("checkpoint '{}' is corrupt: formulation '{}' and integrator '{}' in its header, "
+                                 "'{}' and '{}' in its options",
+                                 path.string(), c.formulation, c.integrator, o.formulation, o.integrator));
   o.output = folder;
   o.quiet = quiet;
   return run_or_resume(o, &c);

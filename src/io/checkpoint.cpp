@@ -1,14 +1,13 @@
 #include "molsph/io/checkpoint.hpp"
 
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <type_traits>
 
 #include <fmt/format.h>
 
 #include "molsph/core/error.hpp"
 #include "molsph/io/atomic_file.hpp"
+#include "molsph/io/input_file.hpp"
 
 namespace molsph {
 namespace {
@@ -117,6 +116,7 @@ std::string encode_checkpoint(const Checkpoint& c) {
   p.f64(c.t_end);
   p.i64(c.next_output);
   p.i64(c.rhs_evaluations);
+  p.i64(c.neighbour_builds);
   const IntegratorStats& st = c.integrator_state.stats;
   p.i64(st.steps);
   p.i64(st.rhs_evaluations);
@@ -185,6 +185,7 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& source) 
   c.t_end = r.f64("t_end");
   c.next_output = r.i64("next_output");
   c.rhs_evaluations = r.i64("rhs_evaluations");
+  c.neighbour_builds = r.i64("neighbour_builds");
   IntegratorStats& st = c.integrator_state.stats;
   st.steps = r.i64("steps");
   st.rhs_evaluations = r.i64("integrator rhs_evaluations");
@@ -217,15 +218,11 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
 
 Checkpoint read_checkpoint(const std::filesystem::path& path) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
-    throw InputError(fmt::format("no checkpoint '{}' (a run writes one with --checkpoint-every or when SIGINT or "
-                                 "SIGTERM end it)",
+  if (!std::filesystem::exists(path, ec) && !std::filesystem::is_symlink(path, ec))
+    throw InputError(fmt::format("no checkpoint '{}' (a run writes one with --checkpoint-every or when SIGINT, "
+                                 "SIGTERM or SIGHUP end it)",
                                  path.string()));
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError(fmt::format("cannot read checkpoint '{}'", path.string()));
-  const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  if (f.bad()) throw InputError(fmt::format("cannot read checkpoint '{}'", path.string()));
-  return decode_checkpoint(bytes, path.string());
+  return decode_checkpoint(read_input_file(path, kMaxCheckpointBytes, "checkpoint"), path.string());
 }
 
 }  // namespace molsph

@@ -3,13 +3,12 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
-#include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include "molsph/core/error.hpp"
+#include "molsph/io/input_file.hpp"
 
 namespace molsph {
 namespace {
@@ -69,11 +68,7 @@ ConfigFile parse_config(std::string_view text, const std::string& source) {
 }
 
 ConfigFile read_config_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("cannot read config file '{}'", path.string()));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_config(buffer.str(), path.string());
+  return parse_config(read_input_file(path, kMaxConfigBytes, "config file"), path.string());
 }
 
 }  // namespace molsph

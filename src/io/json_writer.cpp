@@ -6,9 +6,34 @@
 
 namespace molsph {
 
+std::size_t utf8_sequence_length(const std::string& s, std::size_t k) {
+  const auto b = [&](std::size_t i) { return static_cast<unsigned char>(s[i]); };
+  const unsigned char c = b(k);
+  const std::size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+  if (n == 0 || k + n > s.size()) return 0;
+  for (std::size_t i = 1; i < n; ++i)
+    if ((b(k + i) >> 6) != 0x2) return 0;
+  if (n == 2 && c < 0xc2) return 0;                      // overlong
+  if (n == 3 && c == 0xe0 && b(k + 1) < 0xa0) return 0;  // overlong
+  if (n == 3 && c == 0xed && b(k + 1) >= 0xa0) return 0;  // UTF-16 surrogates
+  if (n == 4 && (c > 0xf4 || (c == 0xf0 && b(k + 1) < 0x90) || (c == 0xf4 && b(k + 1) >= 0x90))) return 0;
+  return n;
+}
+
 std::string JsonObject::quote(const std::string& s) {
   std::string out = "\"";
-  for (const char c : s) {
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    const char c = s[k];
+    if (static_cast<unsigned char>(c) >= 0x80) {
+      const std::size_t n = utf8_sequence_length(s, k);
+      if (n == 0) {
+        out += "\\ufffd";
+      } else {
+        out.append(s, k, n);
+        k += n - 1;
+      }
+      continue;
+    }
     switch (c) {
       case '"': out += "\\\""; break;
       case '\\': out += "\\\\"; break;
@@ -16,7 +41,7 @@ std::string JsonObject::quote(const std::string& s) {
       case '\t': out += "\\t"; break;
       case '\r': out += "\\r"; break;
       default:
-        if (static_cast<unsigned char>(c) < 0x20) out += fmt::format("\\u{:04x}", static_cast<int>(c));
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) out += fmt::format("\\u{:04x}", static_cast<int>(c));
         else out += c;
     }
   }

@@ -60,7 +60,7 @@ const std::pair<std::string, std::string> kBadInput[] = {
     {"run elliptical-drop --rtol 0", "--rtol must be positive"},
     {"run elliptical-drop --t-end", "needs a value"},
     {"run elliptical-drop --dt 1e-6 --cfl 0.2", "at most one of"},
-    {"run elliptical-drop --atol 1e-6", "need --rtol"},
+    {"run elliptical-drop --atol 1e-6", "apply to adaptive stepping only"},
     {"run elliptical-drop --integrator rk4 --rtol 1e-5", "no embedded error estimate"},
     {"run elliptical-drop --integrator cvode-adams --dt 1e-6", "adaptive only"},
     {"run elliptical-drop --threads 0", "--threads"},

@@ -79,7 +79,7 @@ def check(path):
                 tomllib.load(f)
         elif name.endswith(".vtp") or name.endswith(".pvd"):
             check_vtk(path)
-        elif name == "checkpoint":
+        elif name in ("checkpoint", "molsph.lock"):
             pass
         else:
             problems.append(f"{path}: unexpected file")

@@ -41,6 +41,7 @@ class SphSystem final : public OdeSystem {
   [[nodiscard]] Formulation<Dim>& formulation() { return *formulation_; }
   [[nodiscard]] const Formulation<Dim>& formulation() const { return *formulation_; }
   [[nodiscard]] const VerletList<Dim>& neighbour_lists() const { return neighbours_; }
+  void restore_neighbour_builds(long count) { neighbours_.restore_builds(count); }
   [[nodiscard]] const std::vector<std::unique_ptr<BodyForce<Dim>>>& body_forces() const { return forces_; }
 
   void rhs(double t, const double* y_data, double* ydot_data) override {

@@ -1,7 +1,9 @@
-// SIGINT / SIGTERM end a run cleanly: the handler only records the signal; the driver checks
-// it after every accepted step, stops there with a valid state, writes every output with
-// `status: interrupted` and DIR/checkpoint (with or without --checkpoint-every), so that
-// `molsph resume DIR` continues the run, and exits with 128 + the signal number.
+// SIGINT / SIGTERM / SIGHUP end a run cleanly (SIGHUP: a closed terminal must not lose a run):
+// the handler only records the signal; the driver installs it before it creates the output
+// folder and checks it after every accepted step and at every output, stops there with a valid
+// state, writes every output with `status: interrupted` and DIR/checkpoint (with or without
+// --checkpoint-every), so that `molsph resume DIR` continues the run, and exits with 128 + the
+// signal number.
 #pragma once
 
 namespace molsph {

@@ -4,9 +4,14 @@
 //   final.csv     id,x,y,vx,vy,rho,p,m for every fluid particle at t_reached
 //   particles.pvd, vtk/particles_NNNNNN.vtp  ParaView files at every output (unless --vtk off)
 //   checkpoint    the state and all a run needs to continue (io/checkpoint.hpp), every
-//                 --checkpoint-every DT of simulated time and when SIGINT / SIGTERM end the run
+//                 --checkpoint-every DT of simulated time and when SIGINT / SIGTERM / SIGHUP end
+//                 the run
+//   molsph.lock   while the run uses the folder (io/output_lock.hpp): one run at a time
 // Every file is written atomically; series.csv and summary.json are rewritten at every output
 // so that a run that ends early (unstable, error) keeps everything up to its last good state.
+// A write that fails once the run has begun (disk full) ends it with status error naming the
+// file; so does running out of memory. A new run removes an earlier run's files it would not
+// rewrite.
 //
 // Resuming (resume_simulation) rebuilds the run from the checkpoint's resolved options and
 // continues it to t_end in the same folder, rewriting the same files. With the one-step methods
@@ -56,13 +61,15 @@ struct RunResult {
   std::filesystem::path checkpoint;  // the checkpoint this run left, if any
 };
 
-/// Runs the simulation. Throws InputError for invalid options before anything is computed.
+/// Runs the simulation. Throws InputError for invalid options (driver/run_options.hpp), an
+/// unwritable folder or one in use by another run, before anything is written.
 RunResult run_simulation(const RunOptions& options);
 
 /// Continues the run in `folder` from folder/checkpoint to its t_end, writing the same outputs
 /// there. Throws InputError, before anything is written, for a missing or refused checkpoint:
-/// truncated, corrupt, another format, molsph version or commit, or another run's (scene or
-/// configuration other than folder/config.toml's).
+/// not a regular file, truncated, corrupt, another format, molsph version or commit, another
+/// run's (scene or configuration other than folder/config.toml's), or a field out of the CLI's
+/// ranges or unlike the configuration it carries.
 RunResult resume_simulation(const std::filesystem::path& folder, bool quiet = false);
 
 /// The parameter set a run would resolve (scene keys + formulation keys), for --help.

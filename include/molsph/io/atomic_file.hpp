@@ -7,11 +7,18 @@
 
 namespace molsph {
 
-/// Writes `content` to `path` atomically; throws InputError if the folder is not writable.
+/// Writes `content` to `path` atomically; throws OutputError naming the file and the reason
+/// (no such folder, permission, disk full) when it cannot.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
+/// Rewrites `path` in place (truncate, write, fsync): not atomic, but it reuses the blocks the
+/// old file frees, so the driver's last summary.json still lands on a full disk where a
+/// temporary beside the old file cannot. Throws OutputError when it cannot.
+void overwrite_file(const std::filesystem::path& path, std::string_view content);
+
 /// Removes the temporaries (NAME.tmpPID) that a writer killed before its rename left in
-/// `folder`: they were never a whole file of the run. Returns how many were removed.
+/// `folder`: they were never a whole file of the run. Those of a live process PID are left
+/// alone. Returns how many were removed.
 int remove_stale_temporaries(const std::filesystem::path& folder);
 
 }  // namespace molsph

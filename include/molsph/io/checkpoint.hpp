@@ -20,6 +20,7 @@
 //   f64      t (the time the state is at), t_end
 //   i64      next_output: series.csv holds the rows of outputs 0 .. next_output - 1
 //   i64      rhs_evaluations (the system's counter)
+//   i64      neighbour_builds (the Verlet list's counter; format 2)
 //   i64 x3, f64  the integrator's statistics: steps, rhs_evaluations, rejected_steps, last_dt
 //   list of f64 vectors   the integrator's carried vectors (integrator.hpp, IntegratorState)
 //   f64 vector            the state N_Vector (v, x, rho blocks, core/state_layout.hpp)
@@ -45,7 +46,7 @@
 
 namespace molsph {
 
-inline constexpr std::uint32_t kCheckpointFormat = 1;
+inline constexpr std::uint32_t kCheckpointFormat = 2;  // 2: neighbour_builds
 inline constexpr std::string_view kCheckpointMagic = "MOLSPHCK";
 inline constexpr std::size_t kCheckpointHeaderBytes = 24;  // magic, version, marker, length
 
@@ -55,6 +56,7 @@ struct Checkpoint {
   double t = 0.0, t_end = 0.0;
   long next_output = 0;
   long rhs_evaluations = 0;
+  long neighbour_builds = 0;
   IntegratorState integrator_state;
   std::vector<double> state;
   std::vector<double> diagnostics;

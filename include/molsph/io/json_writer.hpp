@@ -8,6 +8,9 @@
 
 namespace molsph {
 
+/// Length of the valid UTF-8 sequence starting at s[k] (1-4), or 0 if there is none.
+std::size_t utf8_sequence_length(const std::string& s, std::size_t k);
+
 class JsonObject {
  public:
   JsonObject& add(const std::string& key, const std::string& value);
@@ -20,6 +23,9 @@ class JsonObject {
   JsonObject& add_object(const std::string& key, const JsonObject& value);
   [[nodiscard]] std::string str(int indent = 0) const;
 
+  /// A JSON (and TOML basic) string literal: quotes, backslashes and control characters
+  /// escaped, and every byte that is not part of valid UTF-8 (a path like $'\xff') written as
+  /// U+FFFD, so the file is valid UTF-8 JSON whatever the text.
   static std::string quote(const std::string& s);
 
  private:

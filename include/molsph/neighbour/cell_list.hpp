@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <new>
 #include <vector>
 
 #include "molsph/core/error.hpp"
@@ -38,6 +39,10 @@ class CellListSearch final : public NeighbourSearch<Dim> {
     const auto threads = static_cast<std::size_t>(parallel::max_threads());
     if (buffers_.size() < threads) buffers_.resize(threads);
     if (bases_.size() < threads + 1) bases_.resize(threads + 1);
+    // The buffers grow inside the parallel region; no exception may leave it (that would be
+    // std::terminate), so a failed allocation is flagged, every thread still meets every
+    // barrier, and std::bad_alloc is thrown after the region (the run ends with status error).
+    bool failed = false;
 #pragma omp parallel
     {
       const auto t = static_cast<std::size_t>(parallel::thread_index());
@@ -46,25 +51,38 @@ class CellListSearch final : public NeighbourSearch<Dim> {
       const long last = static_cast<long>(static_cast<std::size_t>(n) * (t + 1) / team);
       std::vector<ParticleIndex>& buffer = t == 0 ? out.indices : buffers_[t];
       const std::size_t reserve = static_cast<std::size_t>(last - first) * 16;
-      if (buffer.size() < reserve) buffer.resize(reserve);
       std::size_t used = 0;  // entries of the buffer in use; the vector is kept larger
-      for (long i = first; i < last; ++i) {
-        gather(x, i, buffer, used);
-        out.offsets[static_cast<std::size_t>(i) + 1] = static_cast<long>(used);
+      try {
+        if (buffer.size() < reserve) buffer.resize(reserve);
+        for (long i = first; i < last; ++i) {
+          gather(x, i, buffer, used);
+          out.offsets[static_cast<std::size_t>(i) + 1] = static_cast<long>(used);
+        }
+      } catch (const std::bad_alloc&) {
+#pragma omp atomic write
+        failed = true;
       }
       bases_[t + 1] = static_cast<long>(used);
 #pragma omp barrier
 #pragma omp single
       {
         for (std::size_t k = 0; k < team; ++k) bases_[k + 1] += bases_[k];
-        out.indices.resize(static_cast<std::size_t>(bases_[team]));  // keeps thread 0's part
+        try {
+          if (!failed) out.indices.resize(static_cast<std::size_t>(bases_[team]));  // keeps thread 0's part
+        } catch (const std::bad_alloc&) {
+          failed = true;
+        }
       }  // implicit barrier
-      if (t > 0) {
+      bool skip = false;
+#pragma omp atomic read
+      skip = failed;
+      if (t > 0 && !skip) {
         const long base = bases_[t];
         for (long i = first; i < last; ++i) out.offsets[static_cast<std::size_t>(i) + 1] += base;
         std::copy(buffer.begin(), buffer.begin() + static_cast<long>(used), out.indices.begin() + base);
       }
     }
+    if (failed) throw std::bad_alloc();
     // out.indices was shrunk to size: shrinking keeps the capacity for the next build
   }
 
@@ -196,6 +214,9 @@ class CellListSearch final : public NeighbourSearch<Dim> {
     // whatever the thread count.
     const auto threads = static_cast<std::size_t>(parallel::max_threads());
     if (fills_.size() < threads) fills_.resize(threads);
+    // Grown here, outside the parallel region: an allocation failure must not throw inside it.
+    for (auto& f : fills_)
+      if (f.size() < static_cast<std::size_t>(total)) f.resize(static_cast<std::size_t>(total));
 #pragma omp parallel
     {
       const auto t = static_cast<std::size_t>(parallel::thread_index());
@@ -203,7 +224,7 @@ class CellListSearch final : public NeighbourSearch<Dim> {
       const long first = static_cast<long>(static_cast<std::size_t>(n) * t / team);
       const long last = static_cast<long>(static_cast<std::size_t>(n) * (t + 1) / team);
       std::vector<long>& fill = fills_[t];
-      fill.assign(static_cast<std::size_t>(total), 0);
+      std::fill(fill.begin(), fill.begin() + total, 0L);
       std::array<long, Dim> c{};
       std::array<double, Dim> p{};
       for (long i = first; i < last; ++i) {

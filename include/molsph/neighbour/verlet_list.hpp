@@ -34,6 +34,8 @@ class VerletList {
   }
 
   [[nodiscard]] long builds() const { return builds_; }
+  /// Continues the count of a run resumed from a checkpoint (the summary's neighbour_builds).
+  void restore_builds(long count) { builds_ = count; }
   /// The list as last built (radius + skin), for inspection (memory accounting in the benchmark).
   [[nodiscard]] const NeighbourList& list() const { return list_; }
   [[nodiscard]] double radius() const { return radius_; }

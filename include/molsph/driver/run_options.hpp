@@ -1,0 +1,53 @@
+// The driver's view of RunOptions beyond running them: the checks every run passes (from the
+// command line, a config file or a checkpoint alike, so a forged checkpoint meets the CLI's
+// ranges), their encoding into a checkpoint and back, and DIR/config.toml.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "molsph/driver/run.hpp"
+#include "molsph/io/checkpoint.hpp"
+#include "molsph/io/parameters.hpp"
+
+namespace molsph {
+
+/// At most this many outputs a run (t_end / output_every): each writes a series row and a VTK
+/// file, so a mistyped --output-every must not ask for billions of files.
+inline constexpr double kMaxOutputs = 1e5;
+/// --threads accepts 1 .. kMaxThreads; above the machine's hardware threads it is capped.
+inline constexpr int kMaxThreads = 1024;
+
+/// The hardware threads this process may run on (its CPU affinity), at least 1.
+int hardware_threads();
+
+/// Throws InputError for options no run accepts: a value out of the CLI's range, or an
+/// inconsistent set (--min-dt not below t_end, a fixed --dt below --min-dt, --max-dt,
+/// --initial-dt or --controller without adaptive stepping, --controller with cvode-adams, more
+/// than kMaxOutputs outputs). `t_end` and `output_every` are the resolved ones.
+void validate_options(const RunOptions& o, double t_end, double output_every);
+
+/// DIR/config.toml: everything a run resolved, in the form --config reads (strings escaped,
+/// the command line quoted in a comment with control bytes and invalid UTF-8 escaped).
+std::string resolved_config(const RunOptions& o, const std::string& scene, const ParameterSet& params,
+                            const StepControl& step, double t_end, double output_every);
+
+/// The resolved run options as a checkpoint keeps them, key -> text, and back.
+std::vector<std::pair<std::string, std::string>> encode_options(const RunOptions& o, const std::string& scene,
+                                                                const ParameterSet& params, const StepControl& s,
+                                                                double t_end, double output_every);
+RunOptions decode_options(const Checkpoint& c, const std::string& source);
+
+/// The fields of a decoded checkpoint that do not depend on the rebuilt system: t within
+/// [0, t_end] and between the outputs next_output names, t_end as its options', the series
+/// rows next_output says, counters and times finite and non-negative, a finite state, VTK
+/// files of this writer's names. Throws InputError naming `source` and the field.
+void validate_checkpoint_fields(const Checkpoint& c, double t_end, double output_every, bool vtk,
+                                const std::string& source);
+
+/// Text made safe for one line of TOML comment or a terminal: control bytes and bytes that
+/// are not UTF-8 become \xNN, a backslash \\.
+std::string escaped_line(const std::string& s);
+
+}  // namespace molsph
