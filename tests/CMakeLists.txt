@@ -16,3 +16,14 @@ foreach(src ${MOLSPH_TEST_SOURCES})
     add_test(NAME ${suite} COMMAND molsph_tests --run_test=${suite} --log_level=message)
   endforeach()
 endforeach()
+
+# The hostile suites (tests/hostile/): the binary run as a careless user or script would.
+# Label `hostile` (ctest -L hostile); each suite is kept under ~60 s so that they run in parallel.
+file(GLOB MOLSPH_HOSTILE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hostile/*_test.cpp)
+foreach(src ${MOLSPH_HOSTILE_SOURCES})
+  file(STRINGS ${src} suites REGEX "^BOOST_AUTO_TEST_SUITE\\(")
+  foreach(line ${suites})
+    string(REGEX REPLACE "^BOOST_AUTO_TEST_SUITE\\(([A-Za-z0-9_]+).*" "\\1" suite "${line}")
+    set_tests_properties(${suite} PROPERTIES LABELS hostile TIMEOUT 600)
+  endforeach()
+endforeach()
