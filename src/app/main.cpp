@@ -307,14 +307,15 @@ int main(int argc, char** argv) {
     if (args[0] == "resume") return resume_command(args);
     throw InputError(fmt::format("unknown command '{}' (use list, run or resume)", args[0]));
   } catch (const InputError& e) {
-    fmt::print(stderr, "molsph: error: {}\n", escaped_line(e.what()));
+    // fputs, not fmt::print: with SIGPIPE ignored a closed stderr must not throw from here.
+    std::fputs(fmt::format("molsph: error: {}\n", escaped_line(e.what())).c_str(), stderr);
     return 2;
   } catch (const std::bad_alloc&) {
     // Before the output folder exists (a run that ran out of memory later says so in its summary).
     std::fputs("molsph: error: out of memory (std::bad_alloc) setting up the run\n", stderr);
     return 1;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "molsph: internal error: {}\n", e.what());
+    std::fputs(fmt::format("molsph: internal error: {}\n", escaped_line(e.what())).c_str(), stderr);
     return 1;
   }
 }

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <exception>
 
 #include <fmt/format.h>
 
@@ -20,14 +21,19 @@ void ProgressLine::update(double t, const IntegratorStats& s) {
   last_ = now;
   const double fraction = t / t_end_;
   const double eta = fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
-  fmt::print(stderr, "\r  t = {:.4e} s ({:5.1f} %)  steps {}  dt {:.3e}  rejected {}  ETA {:.0f} s   ", t,
-             100.0 * fraction, s.steps, s.last_dt, s.rejected_steps, eta);
-  std::fflush(stderr);
-  shown_ = true;
+  // A terminal that has gone (SIGHUP, then EIO) must not end the run: the line is only a view.
+  try {
+    fmt::print(stderr, "\r  t = {:.4e} s ({:5.1f} %)  steps {}  dt {:.3e}  rejected {}  ETA {:.0f} s   ", t,
+               100.0 * fraction, s.steps, s.last_dt, s.rejected_steps, eta);
+    std::fflush(stderr);
+    shown_ = true;
+  } catch (const std::exception&) {
+    enabled_ = false;
+  }
 }
 
 void ProgressLine::finish() {
-  if (shown_) fmt::print(stderr, "\n");
+  if (shown_) std::fputs("\n", stderr);  // no exception here: also called by the destructor
   shown_ = false;
 }
 

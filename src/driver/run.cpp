@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <new>
 #include <limits>
@@ -123,8 +124,9 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
   // cannot create them); results do not depend on the count (core/parallel.hpp).
   const int threads = std::min(o.threads, hardware_threads());
   if (threads < o.threads && !o.quiet)
-    fmt::print(stderr, "molsph: note: --threads {} capped at the {} hardware threads of this machine\n", o.threads,
-               threads);
+    std::fputs(fmt::format("molsph: note: --threads {} capped at the {} hardware threads of this machine\n",
+                           o.threads, threads).c_str(),
+               stderr);  // fputs: a closed stderr must not end the run
 #ifdef MOLSPH_HAVE_OPENMP
   omp_set_num_threads(threads);
 #endif
