@@ -90,6 +90,37 @@ BOOST_AUTO_TEST_CASE(stale_locks_are_taken_over_and_live_temporaries_kept) {
   check_folder(d);
 }
 
+// Three runs started at the same moment into one new folder: one runs, the others are refused.
+BOOST_AUTO_TEST_CASE(simultaneous_runs_into_one_folder) {
+  const fs::path d = scratch("simultaneous") / "d";
+  std::vector<pid_t> pids;
+  for (int k = 0; k < 3; ++k)  // ~1.5 s a run: all three reach the lock long before one ends
+    pids.push_back(spawn({"run", "elliptical-drop", "--dt", "1e-6", "--vtk", "off", "--quiet", "--output", d.string()}));
+  int ok = 0, refused = 0;
+  for (const pid_t pid : pids) {
+    const int status = wait_bounded(pid, 60.0);
+    ok += status == 0;
+    refused += status == 2;
+  }
+  BOOST_TEST(ok == 1);
+  BOOST_TEST(refused == 2);
+  BOOST_TEST(summary_status(d) == "ok");
+  check_folder(d);
+}
+
+// A lock file that is a symlink (to a file the run must not touch) is refused, not followed.
+BOOST_AUTO_TEST_CASE(a_symlinked_lock_file_is_not_followed) {
+  const fs::path d = scratch("symlink_lock");
+  molsph_test::write_file(d / "precious", "keep me\n");
+  fs::create_directories(d / "r");
+  fs::create_symlink(d / "precious", d / "r" / "molsph.lock");
+  const Outcome r = cli("run elliptical-drop --t-end 1e-4 --quiet --output " + (d / "r").string(), 30.0);
+  BOOST_TEST(r.status == 2, r.output);
+  BOOST_TEST(r.output.find("lock file") != std::string::npos, r.output);
+  BOOST_TEST(read_file(d / "precious") == "keep me\n");
+  BOOST_TEST(!fs::exists(d / "r" / "summary.json"));
+}
+
 // Row 13: a new run removes the earlier run's files it does not rewrite.
 BOOST_AUTO_TEST_CASE(a_new_run_leaves_no_file_of_an_earlier_one) {
   const fs::path d = scratch("reuse") / "d";

@@ -124,6 +124,15 @@ BOOST_AUTO_TEST_CASE(a_closed_stdout_does_not_change_the_outcome) {
   r = shell("(" + run + "/e --max-steps 3; echo $? > " + d.string() + "/e.rc) | (exec 0<&-; true)", 60.0);
   BOOST_TEST(read_file(d / "e.rc") == "1\n", r.output);
   check_folder(d / "e");
+  // A refusal whose one line meets a closed stderr (and stdout): still exit 2, no abort.
+  r = shell("($M run elliptical-drop --bogus; echo $? > " + d.string() + "/f.rc) 2>&1 | (exec 0<&-; true)", 60.0);
+  BOOST_TEST(read_file(d / "f.rc") == "2\n", r.output);
+  // The capped-threads note on a closed stderr does not end the run.
+  r = shell("($M run elliptical-drop --t-end 1e-4 --vtk off --threads 1024 --output " + d.string() + "/g; echo $? > " +
+                d.string() + "/g.rc) 2>&1 | (exec 0<&-; true)",
+            60.0);
+  BOOST_TEST(read_file(d / "g.rc") == "0\n", r.output);
+  check_folder(d / "g");
 }
 
 // Signals at random moments through a whole run, each resumed to the end.
