@@ -108,7 +108,7 @@ BOOST_AUTO_TEST_CASE(counters_survive_resume) {
   pid_t pid = spawn({"run", "elliptical-drop", "--set", "particles=500", "--t-end", "2e-3", "--vtk", "off", "--quiet",
                      "--output", d.string()});
   for (int k = 0; k < 3; ++k) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(120));
+    std::this_thread::sleep_for(std::chrono::duration<double>(0.12 * time_scale()));
     kill(pid, SIGTERM);
     const int status = wait_bounded(pid, 60.0);
     if (status == 0) break;  // finished before the signal

@@ -57,7 +57,7 @@ BOOST_AUTO_TEST_CASE(sigterm_on_a_full_disk_is_interrupted) {
   const fs::path out = tiny.dir / "r";
   const pid_t pid = spawn({"run", "elliptical-drop", "--vtk", "off", "--dt", "1e-6", "--quiet", "--output", out.string()});
   // 1.5 s: well into the run (it takes ~6 s at this step), after its first outputs.
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  std::this_thread::sleep_for(std::chrono::duration<double>(1.5 * time_scale()));
   kill(pid, SIGTERM);
   const int status = wait_bounded(pid, 60.0);
   BOOST_TEST(status == 143);

@@ -13,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cerrno>
 #include <cstdlib>
@@ -53,6 +54,14 @@ inline const char* binary() {
   return other && *other ? other : MOLSPH_BINARY;
 }
 
+/// Factor on every time bound and signal delay: MOLSPH_TEST_TIME_SCALE if set, else 10 under
+/// AddressSanitizer (its runs are 10-20x slower: a bound or a delay tuned to a release run
+/// would kill a healthy run or signal it before its handlers exist), else 1.
+inline double time_scale() {
+  if (const char* v = std::getenv("MOLSPH_TEST_TIME_SCALE"); v && *v) return std::max(1.0, std::atof(v));
+  return MOLSPH_TEST_ASAN ? 10.0 : 1.0;
+}
+
 struct Outcome {
   int status = -1;     // the exit status as a shell reports it: 128 + N after signal N
   std::string output;  // stdout and stderr
@@ -61,6 +70,7 @@ struct Outcome {
 
 /// Runs `sh -c CMD` (molsph as $M), killed with SIGKILL after `bound` seconds (status 137).
 inline Outcome shell(const std::string& cmd, double bound) {
+  bound *= time_scale();
   const auto start = std::chrono::steady_clock::now();
   const std::string full = fmt::format("export M='{}'; timeout -s KILL {} sh -c '{}' 2>&1", binary(), bound, cmd);
   Outcome r;
@@ -108,6 +118,7 @@ inline pid_t spawn(const std::vector<std::string>& args, std::optional<rlim_t> a
 
 /// Waits for `pid` at most `bound` seconds (then SIGKILL); the status as a shell reports it.
 inline int wait_bounded(pid_t pid, double bound) {
+  bound *= time_scale();
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(bound);
   int status = 0;
   while (waitpid(pid, &status, WNOHANG) == 0) {

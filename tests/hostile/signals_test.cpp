@@ -21,7 +21,7 @@ int signal_after(const std::vector<std::string>& args, int sig, double delay) {
   const pid_t pid = spawn(args);
   std::this_thread::sleep_for(std::chrono::duration<double>(delay));
   kill(pid, sig);
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(60.0 * time_scale());
   int status = 0;
   while (waitpid(pid, &status, WNOHANG) == 0) {
     if (std::chrono::steady_clock::now() > until) {
@@ -87,7 +87,7 @@ BOOST_AUTO_TEST_CASE(sighup_is_handled_like_sigterm) {
   // 0.4 s: past the start-up, before the end (the run takes ~1.5 s at --dt 1e-6... here ~2 s).
   const int status = signal_after({"run", "elliptical-drop", "--dt", "1e-6", "--vtk", "off", "--quiet", "--output",
                                    out.string()},
-                                  SIGHUP, 0.4);
+                                  SIGHUP, 0.4 * time_scale());
   BOOST_REQUIRE(WIFEXITED(status));
   BOOST_TEST(WEXITSTATUS(status) == 129);
   BOOST_TEST(summary_status(out) == "interrupted");
