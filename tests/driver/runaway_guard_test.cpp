@@ -303,8 +303,8 @@ BOOST_AUTO_TEST_CASE(max_wall_seconds_stops_resumably) {
   BOOST_TEST(r.output.find("--max-wall-seconds limit of 0.3 s") != std::string::npos, r.output);
   BOOST_TEST(json_value(read_file(b / "summary.json"), "status") == "\"interrupted\"");
   BOOST_REQUIRE(fs::exists(b / "checkpoint"));
-  BOOST_TEST(read_file(b / "config.toml").find("max_wall_seconds = 0.3") != std::string::npos);
-  // The run's own limit would stop the resume again: a new one replaces it for this invocation.
+  // The limit belongs to the invocation: not recorded, so the resume runs to the end.
+  BOOST_TEST(read_file(b / "config.toml").find("max_wall_seconds") == std::string::npos);
   const auto resumed = run_molsph("resume " + b.string() + " --quiet --max-wall-seconds 600");
   BOOST_REQUIRE_MESSAGE(resumed.status == 0, resumed.output);
   BOOST_TEST(read_file(a / "final.csv") == read_file(b / "final.csv"));
