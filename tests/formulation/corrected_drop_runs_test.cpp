@@ -19,25 +19,15 @@
 #include <fmt/format.h>
 
 #include "molsph/driver/run.hpp"
+#include "../support/run_outputs.hpp"
 
 namespace bdata = boost::unit_test::data;
 using namespace molsph;
 namespace fs = std::filesystem;
 
+using namespace molsph_test;
+
 namespace {
-
-std::string read(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-double json_number(const std::string& json, const std::string& key) {
-  const auto at = json.find("\"" + key + "\":");
-  BOOST_REQUIRE_MESSAGE(at != std::string::npos, "summary.json lacks " << key);
-  return std::stod(json.substr(at + key.size() + 3));
-}
 
 struct Case {
   const char* formulation;

@@ -28,10 +28,13 @@
 #include "molsph/neighbour/brute_force.hpp"
 #include "molsph/scene/dam_break.hpp"
 #include "../correction/irregular_cloud.hpp"
+#include "../support/run_outputs.hpp"
 
 namespace bdata = boost::unit_test::data;
 using namespace molsph;
 namespace fs = std::filesystem;
+
+using namespace molsph_test;
 
 namespace {
 
@@ -69,36 +72,6 @@ Eigen::VectorXd density_rate(const std::string& name, const CloudState& s, const
   StateView<2> dydt(StateLayout<2>{s.n}, out.data());
   f->evaluate(ConstStateView<2>(StateLayout<2>{s.n}, s.data.data()), nl, dydt);
   return dydt.rho;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-double json_number(const std::string& json, const std::string& key) {
-  const auto at = json.find("\"" + key + "\":");
-  BOOST_REQUIRE_MESSAGE(at != std::string::npos, "summary.json lacks " << key);
-  return std::stod(json.substr(at + key.size() + 3));
-}
-
-std::vector<std::vector<double>> read_series(const fs::path& path, std::vector<std::string>& header) {
-  std::ifstream f(path);
-  std::string line;
-  std::getline(f, line);
-  header.clear();
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) header.push_back(c);
-  std::vector<std::vector<double>> rows;
-  while (std::getline(f, line)) {
-    std::vector<double> row;
-    std::stringstream ls(line);
-    for (std::string c; std::getline(ls, c, ',');) row.push_back(std::stod(c));
-    rows.push_back(row);
-  }
-  return rows;
 }
 
 std::size_t column(const std::vector<std::string>& header, const std::string& name) {

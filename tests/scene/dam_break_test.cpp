@@ -22,9 +22,12 @@
 #include "molsph/scene/dam_break.hpp"
 #include "molsph/scene/elliptical_drop.hpp"
 #include "../support/scene_system.hpp"
+#include "../support/run_outputs.hpp"
 
 using namespace molsph;
 namespace fs = std::filesystem;
+
+using namespace molsph_test;
 
 namespace {
 
@@ -49,23 +52,6 @@ bool refused(bool slope, const std::vector<std::string>& assignments, const std:
     return ok;
   }
   return false;
-}
-
-std::vector<std::vector<double>> read_series(const fs::path& path, std::vector<std::string>& header) {
-  std::ifstream f(path);
-  std::string line;
-  std::getline(f, line);
-  header.clear();
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) header.push_back(c);
-  std::vector<std::vector<double>> rows;
-  while (std::getline(f, line)) {
-    std::vector<double> row;
-    std::stringstream ls(line);
-    for (std::string c; std::getline(ls, c, ',');) row.push_back(std::stod(c));
-    rows.push_back(row);
-  }
-  return rows;
 }
 
 long column_index(const std::vector<std::string>& header, const std::string& name) {

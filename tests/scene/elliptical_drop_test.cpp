@@ -13,9 +13,12 @@
 #include "molsph/diagnostics/elliptical_drop_exact.hpp"
 #include "molsph/driver/run.hpp"
 #include "molsph/scene/elliptical_drop.hpp"
+#include "../support/run_outputs.hpp"
 
 using namespace molsph;
 namespace fs = std::filesystem;
+
+using namespace molsph_test;
 
 namespace {
 
@@ -23,20 +26,6 @@ fs::path fresh_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("molsph_test_" + name);
   fs::remove_all(d);
   return d;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-/// The number after "key": in a flat JSON text.
-double json_number(const std::string& json, const std::string& key) {
-  const auto at = json.find("\"" + key + "\":");
-  BOOST_REQUIRE_MESSAGE(at != std::string::npos, "summary.json lacks " << key);
-  return std::stod(json.substr(at + key.size() + 3));
 }
 
 }  // namespace
