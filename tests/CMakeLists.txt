@@ -27,3 +27,17 @@ foreach(src ${MOLSPH_HOSTILE_SOURCES})
     set_tests_properties(${suite} PROPERTIES LABELS hostile TIMEOUT 600)
   endforeach()
 endforeach()
+
+# Long physics runs that repeat, under the sanitizers, code another sanitized suite already
+# executes: ASan/UBSan find memory and UB defects per code path, not per formulation constant or
+# end time, so these add minutes (193-255 s each under ASan) and no path. The release suite (the
+# README's test command) runs them all. What covers each path under the sanitizers instead:
+#   corrected_drop_runs_corrected, corrected_drop_runs_standard_corrected: the same driver path as
+#     corrected_drop_runs_standard; the corrected pair loops by corrected_sph (both corrected
+#     formulations, every pair-gradient variant), corrected_drop_readings and density_diffusion_drop.
+#   density_diffusion_dam_break_standard_corrected: density_diffusion_dam_break_corrected runs the
+#     same dam-break + diffusion path with the corrected formulation; standard-corrected's loops
+#     (and its diffusion term, a compile-time flag of the same template) by corrected_sph and
+#     density_diffusion.
+set_tests_properties(corrected_drop_runs_corrected corrected_drop_runs_standard_corrected
+  density_diffusion_dam_break_standard_corrected PROPERTIES LABELS sanitizer_repeat)
