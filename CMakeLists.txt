@@ -72,7 +72,7 @@ target_link_libraries(molsph_benchmark PRIVATE molsph_core molsph_warnings)
 
 if(MOLSPH_FUZZ)
   add_executable(molsph_fuzz_config tests/fuzz/config_fuzz.cpp src/io/config_file.cpp src/io/input_file.cpp
-    src/io/parameters.cpp)
+    src/core/parameter_set.cpp)
   target_include_directories(molsph_fuzz_config PRIVATE ${CMAKE_SOURCE_DIR}/include)
   target_compile_options(molsph_fuzz_config PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(molsph_fuzz_config PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -41,3 +41,8 @@ endforeach()
 #     density_diffusion.
 set_tests_properties(corrected_drop_runs_corrected corrected_drop_runs_standard_corrected
   density_diffusion_dam_break_standard_corrected PROPERTIES LABELS sanitizer_repeat)
+
+# Byte-for-byte references written by the release preset's build (golden/golden_outputs_test.cpp):
+# other flags (the sanitizer preset has no -march=native, hence no FMA contraction) give other
+# last digits, so that preset leaves them out.
+set_tests_properties(golden_outputs PROPERTIES LABELS release_bits)

@@ -47,11 +47,11 @@
 #include <omp.h>
 #endif
 
-#include "molsph/core/sph_system.hpp"
+#include "molsph/system/sph_system.hpp"
 #include "molsph/core/sundials_handles.hpp"
 #include "molsph/formulation/registry.hpp"
 #include "molsph/integrator/registry.hpp"
-#include "molsph/io/parameters.hpp"
+#include "molsph/core/parameter_set.hpp"
 #include "molsph/neighbour/registry.hpp"
 #include "molsph/scene/dam_break.hpp"
 #include "molsph/scene/elliptical_drop.hpp"

@@ -26,7 +26,7 @@
 #include "molsph/formulation/registry.hpp"
 #include "molsph/integrator/registry.hpp"
 #include "molsph/io/config_file.hpp"
-#include "molsph/io/parameters.hpp"
+#include "molsph/core/parameter_set.hpp"
 #include "molsph/kernel/registry.hpp"
 #include "molsph/scene/scene.hpp"
 

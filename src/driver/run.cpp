@@ -20,7 +20,7 @@
 #endif
 
 #include "molsph/core/error.hpp"
-#include "molsph/core/sph_system.hpp"
+#include "molsph/system/sph_system.hpp"
 #include "molsph/core/sundials_handles.hpp"
 #include "molsph/driver/interrupt.hpp"
 #include "molsph/driver/progress.hpp"

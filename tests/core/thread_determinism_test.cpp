@@ -22,7 +22,7 @@
 #include <omp.h>
 #endif
 
-#include "molsph/core/sph_system.hpp"
+#include "molsph/system/sph_system.hpp"
 #include "molsph/core/sundials_handles.hpp"
 #include "molsph/formulation/registry.hpp"
 #include "molsph/integrator/registry.hpp"

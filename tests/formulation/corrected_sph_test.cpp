@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "../correction/irregular_cloud.hpp"
-#include "molsph/core/sph_system.hpp"
+#include "molsph/system/sph_system.hpp"
 #include "molsph/formulation/registry.hpp"
 #include "molsph/neighbour/registry.hpp"
 #include "molsph/scene/elliptical_drop.hpp"

@@ -10,7 +10,7 @@
 #include <random>
 #include <vector>
 
-#include "molsph/core/sph_system.hpp"
+#include "molsph/system/sph_system.hpp"
 #include "molsph/formulation/registry.hpp"
 #include "molsph/neighbour/registry.hpp"
 #include "molsph/scene/elliptical_drop.hpp"

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "molsph/core/sph_system.hpp"
+#include "molsph/system/sph_system.hpp"
 #include "molsph/core/sundials_handles.hpp"
 #include "molsph/formulation/registry.hpp"
 #include "molsph/integrator/registry.hpp"

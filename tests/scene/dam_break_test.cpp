@@ -13,7 +13,7 @@
 #include <fmt/format.h>
 
 #include "molsph/core/error.hpp"
-#include "molsph/core/sph_system.hpp"
+#include "molsph/system/sph_system.hpp"
 #include "molsph/driver/run.hpp"
 #include "molsph/formulation/registry.hpp"
 #include "molsph/neighbour/registry.hpp"

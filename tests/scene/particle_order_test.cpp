@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "molsph/core/sph_system.hpp"
+#include "molsph/system/sph_system.hpp"
 #include "molsph/core/sundials_handles.hpp"
 #include "molsph/driver/run.hpp"
 #include "molsph/formulation/registry.hpp"

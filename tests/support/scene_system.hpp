@@ -7,7 +7,7 @@
 #include <string>
 #include <utility>
 
-#include "molsph/core/sph_system.hpp"
+#include "molsph/system/sph_system.hpp"
 #include "molsph/formulation/registry.hpp"
 #include "molsph/neighbour/registry.hpp"
 #include "molsph/scene/scene.hpp"

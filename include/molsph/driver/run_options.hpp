@@ -9,7 +9,7 @@
 
 #include "molsph/driver/run.hpp"
 #include "molsph/io/checkpoint.hpp"
-#include "molsph/io/parameters.hpp"
+#include "molsph/core/parameter_set.hpp"
 
 namespace molsph {
 

@@ -27,7 +27,7 @@
 #include "molsph/core/state_layout.hpp"
 #include "molsph/diagnostics/log_binned_median.hpp"
 #include "molsph/integrator/integrator.hpp"
-#include "molsph/io/parameters.hpp"
+#include "molsph/core/parameter_set.hpp"
 #include "molsph/scene/scene.hpp"
 
 namespace molsph {

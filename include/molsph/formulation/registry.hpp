@@ -15,7 +15,7 @@
 #include "molsph/formulation/corrected_sph.hpp"
 #include "molsph/formulation/standard_corrected_sph.hpp"
 #include "molsph/formulation/standard_sph.hpp"
-#include "molsph/io/parameters.hpp"
+#include "molsph/core/parameter_set.hpp"
 #include "molsph/kernel/registry.hpp"
 #include "molsph/physics/sph_model.hpp"
 

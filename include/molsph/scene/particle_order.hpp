@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "molsph/io/parameters.hpp"
+#include "molsph/core/parameter_set.hpp"
 #include "molsph/scene/scene.hpp"
 
 namespace molsph {

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "molsph/core/state_layout.hpp"
-#include "molsph/io/parameters.hpp"
+#include "molsph/core/parameter_set.hpp"
 #include "molsph/physics/body_force.hpp"
 #include "molsph/physics/sph_model.hpp"
 

@@ -1,4 +1,4 @@
-#include "molsph/io/parameters.hpp"
+#include "molsph/core/parameter_set.hpp"
 
 #include <charconv>
 #include <cmath>
