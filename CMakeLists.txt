@@ -67,7 +67,7 @@ target_compile_definitions(molsph_core PUBLIC
 add_executable(molsph src/app/main.cpp)
 target_link_libraries(molsph PRIVATE molsph_core molsph_warnings)
 
-add_executable(molsph_benchmark experiments/benchmark/benchmark.cpp)
+add_executable(molsph_benchmark experiments/benchmark/benchmark.cpp experiments/benchmark/cost_measures.cpp)
 target_link_libraries(molsph_benchmark PRIVATE molsph_core molsph_warnings)
 
 if(MOLSPH_FUZZ)

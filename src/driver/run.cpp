@@ -20,22 +20,20 @@
 #endif
 
 #include "molsph/core/error.hpp"
-#include "molsph/system/sph_system.hpp"
+#include "molsph/system/make_system.hpp"
 #include "molsph/core/sundials_handles.hpp"
 #include "molsph/driver/interrupt.hpp"
 #include "molsph/driver/progress.hpp"
 #include "molsph/driver/run_options.hpp"
 #include "molsph/driver/runaway_guard.hpp"
-#include "molsph/formulation/registry.hpp"
 #include "molsph/integrator/registry.hpp"
 #include "molsph/io/atomic_file.hpp"
-#include "molsph/io/checkpoint.hpp"
-#include "molsph/io/config_file.hpp"
-#include "molsph/io/input_file.hpp"
+#include "molsph/driver/checkpoint.hpp"
 #include "molsph/io/json_writer.hpp"
 #include "molsph/io/output_lock.hpp"
+#include "molsph/io/particle_table.hpp"
+#include "molsph/io/run_folder.hpp"
 #include "molsph/io/vtk_writer.hpp"
-#include "molsph/neighbour/registry.hpp"
 #include "molsph/scene/particle_order.hpp"
 #include "molsph/scene/scene.hpp"
 
@@ -46,39 +44,10 @@ constexpr int D = kSceneDim;
 
 ParameterSet resolve_parameters(const Scene& scene, const std::string& formulation,
                                 const std::vector<std::string>& assignments) {
-  ParameterSet params;
-  declare_formulation_parameters(formulation, params);
-  scene.declare_parameters(params);
-  declare_particle_order(params);
+  ParameterSet params = scene_parameters(scene, formulation);
   declare_runaway_parameters(params);
   for (const auto& a : assignments) params.set_assignment(a);
   return params;
-}
-
-std::string step_control_text(const StepControl& s) {
-  switch (s.mode) {
-    case StepControl::Mode::fixed: return fmt::format("fixed dt = {:.6g} s", s.dt);
-    case StepControl::Mode::cfl: return fmt::format("CFL rule, cfl = {:.6g}", s.cfl);
-    case StepControl::Mode::adaptive:
-      return fmt::format("adaptive, rtol = {:.3g}, atol = (v {:.3g}, x {:.3g}, rho {:.3g})", s.rtol,
-                         s.atol_velocity, s.atol_position, s.atol_density);
-  }
-  return "";
-}
-
-/// One row per particle in the order of the scene's numbering: row `id` is the particle the
-/// scene made as number id, whatever the internal order (ids[k] = id of internal particle k).
-std::string final_csv(const ConstStateView<D>& y, const SphModel<D>& model, const std::vector<long>& ids) {
-  std::string out = "id,x,y,vx,vy,rho,p,m\n";
-  out.reserve(static_cast<std::size_t>(y.particles()) * 150);
-  std::vector<long> internal(ids.size());
-  for (std::size_t k = 0; k < ids.size(); ++k) internal[static_cast<std::size_t>(ids[k])] = static_cast<long>(k);
-  for (long id = 0; id < y.particles(); ++id) {
-    const long i = internal[static_cast<std::size_t>(id)];
-    out += fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", id, y.x(0, i), y.x(1, i),
-                       y.v(0, i), y.v(1, i), y.rho[i], model.eos.pressure(y.rho[i]), model.mass[i]);
-  }
-  return out;
 }
 
 }  // namespace
@@ -90,23 +59,7 @@ std::string scene_help(const std::string& scene_name, const std::string& formula
                      scene.name(), scene.description(), scene.default_t_end(), formulation, params.help());
 }
 
-namespace {
-
-/// A new run in a folder used before removes the files of the earlier run that it might not
-/// rewrite (a checkpoint, VTK files when --vtk off or fewer outputs): a folder never mixes two
-/// runs. Only molsph's own names are touched; a user's other files stay.
-void remove_earlier_run(const std::filesystem::path& dir) {
-  std::error_code ec;
-  for (const char* name : {"checkpoint", "particles.pvd", "final.csv", "series.csv"})
-    std::filesystem::remove(dir / name, ec);
-  for (const auto& e : std::filesystem::directory_iterator(dir / "vtk", ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.starts_with("particles_") && name.ends_with(".vtp")) std::filesystem::remove(e.path(), ec);
-  }
-}
-
-/// A run from t = 0 (from == nullptr) or continued from a checkpoint.
-RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
+RunResult run_from(const RunOptions& o, const Checkpoint* from) {
   const auto wall_start = std::chrono::steady_clock::now();
   // First of all, so that a signal at any moment from here on ends the run cleanly (before its
   // first step: at that step, or with nothing written if the run is refused).
@@ -116,8 +69,8 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
   const Scene& scene = find_scene(o.scene);
   ParameterSet params = resolve_parameters(scene, o.formulation, o.assignments);
   auto integrator = make_integrator(o.integrator);
-  auto search = make_neighbour_search<D>(o.neighbour_search);
-  with_kernel<D>(o.kernel, [](auto*) { return 0; });
+  const SystemChoices choices{o.formulation, o.kernel, o.neighbour_search, o.neighbour_skin};
+  require_known_choices(choices);
   const double t_end = o.t_end.value_or(scene.default_t_end());
   const double output_every = o.output_every.value_or(t_end / 100.0);
   validate_options(o, t_end, output_every);
@@ -138,23 +91,15 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
   const auto final_path = o.output / "final.csv";
   const auto checkpoint_path = o.output / "checkpoint";
 
-  SceneSetup setup = scene.build(params);  // refuses invalid geometry before any output exists
-  apply_formulation_parameters(params, *setup.model);
+  SceneSetup setup = build_scene(scene, params);  // refuses invalid geometry before any output exists
   const std::vector<long> ids = order_particles(setup, params);  // ids[k]: scene's number of particle k
   const long n = setup.model->particles();
-  const double support = 2.0 * setup.model->h;
-  SphSystem<D> system(setup.model, make_formulation<D>(o.formulation, o.kernel, *setup.model), std::move(search),
-                      support, o.neighbour_skin * support);
-  for (auto& f : setup.forces) system.add_body_force(std::move(f));
+  const std::unique_ptr<SphSystem<D>> composed = make_system(setup, choices);
+  SphSystem<D>& system = *composed;
 
   SundialsContext ctx;
   SerialVector y(system.size(), ctx);
-  {
-    StateView<D> s(system.layout(), y.data());
-    s.v = setup.v;
-    s.x = setup.x;
-    s.rho = setup.rho;
-  }
+  load_initial_state(setup, system.layout(), y.data());
   // E(0) and the energy scale from the scene's initial state, also when resuming.
   RunawayGuard guard(runaway_limits(params), *setup.diagnostics, ConstStateView<D>(system.layout(), y.data()));
   if (from) {
@@ -431,7 +376,7 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
   integration_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - integration_start).count();
   result.t_reached = t_good;
   try {
-    write_file_atomically(final_path, final_csv(ConstStateView<D>(system.layout(), last_good.data()), *setup.model, ids));
+    write_file_atomically(final_path, particle_table_csv(ConstStateView<D>(system.layout(), last_good.data()), *setup.model, ids));
   } catch (const std::bad_alloc&) {
     unwritten(std::runtime_error(fmt::format("out of memory writing '{}'", final_path.string())));
   } catch (const std::exception& e) {
@@ -448,41 +393,6 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
   return result;
 }
 
-}  // namespace
-
-RunResult run_simulation(const RunOptions& o) { return run_or_resume(o, nullptr); }
-
-RunResult resume_simulation(const std::filesystem::path& folder, bool quiet, std::optional<double> max_wall_seconds) {
-  const auto path = folder / "checkpoint";
-  const Checkpoint c = read_checkpoint(path);
-  if (c.molsph_version != MOLSPH_VERSION || c.git_commit != MOLSPH_GIT_COMMIT)
-    throw InputError(fmt::format("checkpoint '{}' was written by molsph {} ({}); this is molsph {} ({}): resume it "
-                                 "with the version that wrote it",
-                                 path.string(), c.molsph_version, c.git_commit, MOLSPH_VERSION, MOLSPH_GIT_COMMIT));
-  // The folder's own record of its run: a checkpoint copied in from another run is refused.
-  if (std::error_code ec; std::filesystem::exists(folder / "config.toml", ec)) {
-    const std::string text = read_input_file(folder / "config.toml", kMaxConfigBytes, "config file");
-    if (text != c.config) {
-      const ConfigFile run = parse_config(text, (folder / "config.toml").string());
-      if (run.scene && *run.scene != c.scene)
-        throw InputError(fmt::format("checkpoint '{}' is of scene '{}', but the run in '{}' is of scene '{}'",
-                                     path.string(), c.scene, folder.string(), *run.scene));
-      throw InputError(fmt::format("checkpoint '{}' is of another run: its configuration differs from '{}'",
-                                   path.string(), (folder / "config.toml").string()));
-    }
-  }
-  RunOptions o = decode_options(c, path.string());
-  if (o.scene != c.scene)
-    throw InputError(fmt::format("checkpoint '{}' is corrupt: scene '{}' in its header, '{}' in its options",
-                                 path.string(), c.scene, o.scene));
-  if (o.formulation != c.formulation || make_integrator(o.integrator)->name() != c.integrator)
-    throw InputError(fmt::format("checkpoint '{}' is corrupt: formulation '{}' and integrator '{}' in its header, "
-                                 "'{}' and '{}' in its options",
-                                 path.string(), c.formulation, c.integrator, o.formulation, o.integrator));
-  o.output = folder;
-  o.quiet = quiet;
-  if (max_wall_seconds) o.max_wall_seconds = max_wall_seconds;
-  return run_or_resume(o, &c);
-}
+RunResult run_simulation(const RunOptions& o) { return run_from(o, nullptr); }
 
 }  // namespace molsph

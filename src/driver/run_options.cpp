@@ -253,4 +253,16 @@ void validate_checkpoint_fields(const Checkpoint& c, double t_end, double output
       throw bad(fmt::format("VTK file {} is '{}'", k, escaped_line(c.vtk_files[k].second)));
 }
 
+std::string step_control_text(const StepControl& s) {
+  switch (s.mode) {
+    case StepControl::Mode::fixed: return fmt::format("fixed dt = {:.6g} s", s.dt);
+    case StepControl::Mode::cfl: return fmt::format("CFL rule, cfl = {:.6g}", s.cfl);
+    case StepControl::Mode::adaptive:
+      return fmt::format("adaptive, rtol = {:.3g}, atol = (v {:.3g}, x {:.3g}, rho {:.3g})", s.rtol,
+                         s.atol_velocity, s.atol_position, s.atol_density);
+  }
+  return "";
+}
+
+
 }  // namespace molsph

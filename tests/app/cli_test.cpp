@@ -18,7 +18,7 @@
 #include <string>
 #include <utility>
 
-#include "molsph/io/checkpoint.hpp"
+#include "molsph/driver/checkpoint.hpp"
 
 namespace bdata = boost::unit_test::data;
 

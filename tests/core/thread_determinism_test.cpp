@@ -30,7 +30,7 @@
 #include "molsph/neighbour/cell_list.hpp"
 #include "molsph/scene/dam_break.hpp"
 #include "molsph/scene/elliptical_drop.hpp"
-#include "../support/scene_system.hpp"
+#include "molsph/system/make_system.hpp"
 
 namespace bdata = boost::unit_test::data;
 using namespace molsph;
@@ -75,12 +75,12 @@ Outcome run(const std::string& formulation, const std::string& integrator, bool 
   } else {
     s = drop_setup(formulation, p);
   }
-  const auto system = test::system_of(s, formulation, 0.1, true);
+  const auto system = make_system(s, SystemChoices{formulation, "cubic-spline", "cell-list", 0.1});
   SphSystem<2>& sys = *system;
   SundialsContext ctx;
   SerialVector y(sys.size(), ctx);
   StateView<2> v(sys.layout(), y.data());
-  test::set_initial_state(s, v);
+  load_initial_state(s, sys.layout(), y.data());
   StepControl c;
   c.min_dt = 1e-12;
   if (adaptive) {
@@ -167,11 +167,11 @@ BOOST_AUTO_TEST_CASE(cell_list_is_the_same_for_any_thread_count) {
 BOOST_AUTO_TEST_CASE(step_rule_and_state_checks_are_the_same_for_any_thread_count) {
   ParameterSet p;
   SceneSetup s = drop_setup("standard", p);
-  const auto system = test::system_of(s, "standard", 0.1, false);
+  const auto system = make_system(s, SystemChoices{"standard", "cubic-spline", "cell-list", 0.1});
   SphSystem<2>& sys = *system;
   std::vector<double> y(static_cast<std::size_t>(sys.size())), f(y.size());
   StateView<2> v(sys.layout(), y.data());
-  test::set_initial_state(s, v);
+  load_initial_state(s, sys.layout(), y.data());
   sys.rhs(0.0, y.data(), f.data());
   auto dt_with = [&](int threads) {
     set_threads(threads);

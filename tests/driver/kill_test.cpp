@@ -18,7 +18,7 @@
 #include <fmt/format.h>
 
 #include "molsph/core/error.hpp"
-#include "molsph/io/checkpoint.hpp"
+#include "molsph/driver/checkpoint.hpp"
 #include "molsph_process.hpp"
 
 using namespace molsph;

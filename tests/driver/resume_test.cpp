@@ -1,4 +1,4 @@
-// Resuming from DIR/checkpoint (driver/run.hpp, io/checkpoint.hpp). The promise, tested here:
+// Resuming from DIR/checkpoint (driver/run.hpp, driver/checkpoint.hpp). The promise, tested here:
 // with a fixed-step method (the one-step methods, and every SUNDIALS table at --dt or --cfl) a
 // resumed run ends bit for bit as an uninterrupted one: final.csv, every series.csv value, every
 // VTK file and the summary's running maxima. The one exception is the SUNDIALS tables'
@@ -23,7 +23,7 @@
 #include <fmt/format.h>
 
 #include "molsph/driver/run.hpp"
-#include "molsph/io/checkpoint.hpp"
+#include "molsph/driver/checkpoint.hpp"
 #include "molsph_process.hpp"
 
 using namespace molsph;

@@ -13,7 +13,7 @@
 #include <fmt/format.h>
 
 #include "hostile.hpp"
-#include "molsph/io/checkpoint.hpp"
+#include "molsph/driver/checkpoint.hpp"
 
 using namespace molsph_hostile;
 using molsph::Checkpoint;

@@ -21,7 +21,7 @@
 #include "molsph/physics/lennard_jones_wall.hpp"
 #include "molsph/scene/dam_break.hpp"
 #include "molsph/scene/elliptical_drop.hpp"
-#include "../support/scene_system.hpp"
+#include "molsph/system/make_system.hpp"
 #include "../support/run_outputs.hpp"
 
 using namespace molsph;
@@ -265,11 +265,11 @@ BOOST_AUTO_TEST_CASE(a_particle_outside_the_tank_stops_the_run) {
     ParameterSet p = params_for(scene, {"dx=0.1", stop ? "wall_failure=stop" : "wall_failure=count"});
     SceneSetup s = scene.build(p);
     BOOST_TEST((s.model->containment != nullptr) == stop);
-    const auto system = test::system_of(s, "standard", 0.1, false);
+    const auto system = make_system(s, SystemChoices{"standard", "cubic-spline", "cell-list", 0.1});
     SphSystem<2>& sys = *system;
     std::vector<double> y(static_cast<std::size_t>(sys.size()));
     StateView<2> v(sys.layout(), y.data());
-    test::set_initial_state(s, v);
+    load_initial_state(s, sys.layout(), y.data());
     BOOST_CHECK_NO_THROW(sys.check_state(0.0, y.data()));  // the initial column is inside
     const auto expect = [&](const Eigen::Vector2d& where, const std::string& needle) {
       const Eigen::Vector2d keep = v.x.col(7);

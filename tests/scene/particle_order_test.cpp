@@ -23,7 +23,7 @@
 #include "molsph/scene/dam_break.hpp"
 #include "molsph/scene/elliptical_drop.hpp"
 #include "molsph/scene/particle_order.hpp"
-#include "../support/scene_system.hpp"
+#include "molsph/system/make_system.hpp"
 
 using namespace molsph;
 namespace fs = std::filesystem;
@@ -68,11 +68,11 @@ SceneSetup dam_setup(const std::string& formulation) {
 
 /// dy/dt of the scene's initial state (fresh search, the scene's body forces).
 std::vector<double> rhs_of(SceneSetup& s, const std::string& formulation) {
-  const auto system = test::system_of(s, formulation, 0.0, true);
+  const auto system = make_system(s, SystemChoices{formulation, "cubic-spline", "cell-list", 0.0});
   SphSystem<2>& sys = *system;
   std::vector<double> y(static_cast<std::size_t>(sys.size())), f(y.size());
   StateView<2> v(sys.layout(), y.data());
-  test::set_initial_state(s, v);
+  load_initial_state(s, sys.layout(), y.data());
   sys.rhs(0.0, y.data(), f.data());
   return f;
 }
@@ -189,12 +189,12 @@ BOOST_AUTO_TEST_CASE(drop_semi_axes_agree_after_a_run) {
   auto semi_axes = [](bool reorder) {
     SceneSetup s = drop_setup("standard", 2000);
     if (reorder) permute_particles(s, locality_permutation(s.x, s.model->h, ParticleOrder::hilbert));
-    const auto system = test::system_of(s, "standard", 0.1, false);
+    const auto system = make_system(s, SystemChoices{"standard", "cubic-spline", "cell-list", 0.1});
     SphSystem<2>& sys = *system;
     SundialsContext ctx;
     SerialVector y(sys.size(), ctx);
     StateView<2> v(sys.layout(), y.data());
-    test::set_initial_state(s, v);
+    load_initial_state(s, sys.layout(), y.data());
     auto integrator = make_integrator("modified-euler");
     StepControl c;
     c.mode = StepControl::Mode::fixed;

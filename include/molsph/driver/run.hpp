@@ -3,7 +3,7 @@
 //   series.csv    t, the scene's measures and the formulation's counters at each output time
 //   final.csv     id,x,y,vx,vy,rho,p,m for every fluid particle at t_reached
 //   particles.pvd, vtk/particles_NNNNNN.vtp  ParaView files at every output (unless --vtk off)
-//   checkpoint    the state and all a run needs to continue (io/checkpoint.hpp), every
+//   checkpoint    the state and all a run needs to continue (driver/checkpoint.hpp), every
 //                 --checkpoint-every DT of simulated time and when SIGINT / SIGTERM / SIGHUP end
 //                 the run
 //   molsph.lock   while the run uses the folder (io/output_lock.hpp): one run at a time
@@ -77,6 +77,11 @@ RunResult run_simulation(const RunOptions& options);
 /// invocation's wall time (a run's limit is not recorded: it belongs to the invocation).
 RunResult resume_simulation(const std::filesystem::path& folder, bool quiet = false,
                             std::optional<double> max_wall_seconds = std::nullopt);
+
+struct Checkpoint;
+/// The run loop of both: from t = 0 (from == nullptr) or from a checkpoint whose origin
+/// resume_simulation has checked (run.cpp checks its fields against the rebuilt system).
+RunResult run_from(const RunOptions& options, const Checkpoint* from);
 
 /// The parameter set a run would resolve (scene keys + formulation keys), for --help.
 std::string scene_help(const std::string& scene, const std::string& formulation);

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "molsph/driver/run.hpp"
-#include "molsph/io/checkpoint.hpp"
+#include "molsph/driver/checkpoint.hpp"
 #include "molsph/core/parameter_set.hpp"
 
 namespace molsph {
@@ -45,6 +45,9 @@ RunOptions decode_options(const Checkpoint& c, const std::string& source);
 /// files of this writer's names. Throws InputError naming `source` and the field.
 void validate_checkpoint_fields(const Checkpoint& c, double t_end, double output_every, bool vtk,
                                 const std::string& source);
+
+/// The step control as summary.json states it ("CFL rule, cfl = 0.3", ...).
+std::string step_control_text(const StepControl& s);
 
 /// Text made safe for one line of TOML comment or a terminal: control bytes and bytes that
 /// are not UTF-8 become \xNN, a backslash \\.

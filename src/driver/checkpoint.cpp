@@ -1,4 +1,4 @@
-#include "molsph/io/checkpoint.hpp"
+#include "molsph/driver/checkpoint.hpp"
 
 #include <cstring>
 #include <type_traits>

@@ -1,4 +1,4 @@
-// The checkpoint file (io/checkpoint.hpp): every field round-trips bit for bit, the checksum is
+// The checkpoint file (driver/checkpoint.hpp): every field round-trips bit for bit, the checksum is
 // FNV-1a 64 (its published test vectors), and no damaged file is ever accepted: every prefix is
 // refused as truncated, and every single-byte change anywhere is refused (FNV-1a maps a change
 // of one byte to a different hash, as each step is a bijection of the 64-bit state).
@@ -9,7 +9,7 @@
 #include <limits>
 
 #include "molsph/core/error.hpp"
-#include "molsph/io/checkpoint.hpp"
+#include "molsph/driver/checkpoint.hpp"
 
 using namespace molsph;
 

@@ -1,0 +1,54 @@
+// The one composition point of a simulation: from a scene and the user's choices to the ODE
+// system an integrator advances. The driver, the benchmark and the tests all compose through
+// here, so the system they measure is the system a run integrates.
+//
+//   scene_parameters(scene, formulation, assignments)   every --set key, declared once and resolved
+//   build_scene(scene, parameters)                      particles, model, body forces, diagnostics
+//   [order_particles(setup, parameters)]                optional renumbering (scene/particle_order.hpp)
+//   make_system(setup, choices)                         formulation + neighbour search + body forces
+//   load_initial_state(setup, layout, y)                the scene's state into the state vector
+//
+// The steps are separate because the benchmark renumbers particles its own way (a random
+// shuffle as the worst case) between building and composing.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "molsph/core/parameter_set.hpp"
+#include "molsph/scene/scene.hpp"
+#include "molsph/system/sph_system.hpp"
+
+namespace molsph {
+
+/// What a run chooses besides the scene and its --set keys.
+struct SystemChoices {
+  std::string formulation = "standard";
+  std::string kernel = "cubic-spline";
+  std::string neighbour_search = "cell-list";
+  double neighbour_skin = 0.1;  // Verlet-list skin, a fraction of the kernel support 2h
+};
+
+/// Refuses an unknown formulation, kernel or neighbour search (InputError naming the choices),
+/// before anything is built.
+void require_known_choices(const SystemChoices& choices);
+
+/// The keys of the formulation, then the scene's (which may change the formulation's defaults),
+/// then the particle order's, with `assignments` (KEY=VALUE) applied. Throws InputError for an
+/// unknown formulation, key or value.
+ParameterSet scene_parameters(const Scene& scene, const std::string& formulation,
+                              const std::vector<std::string>& assignments = {});
+
+/// The scene built from resolved parameters, with the formulation's constants in its model.
+SceneSetup build_scene(const Scene& scene, const ParameterSet& parameters);
+
+/// The system of `setup`: the chosen formulation and kernel, the neighbour search with its
+/// Verlet skin, and the scene's body forces (moved out of `setup`). Throws InputError for an
+/// unknown kernel or search.
+std::unique_ptr<SphSystem<kSceneDim>> make_system(SceneSetup& setup, const SystemChoices& choices);
+
+/// Copies the scene's initial velocity, position and density into the state array y.
+void load_initial_state(const SceneSetup& setup, const StateLayout<kSceneDim>& layout, double* y);
+
+}  // namespace molsph
