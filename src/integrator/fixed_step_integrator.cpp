@@ -14,6 +14,7 @@ void FixedStepIntegrator::bind(OdeSystem& system, double t0, N_Vector y0, const 
   system_ = &system;
   y_ = N_VGetArrayPointer_Serial(y0);
   n_ = system.size();
+  kinematics_ = system.kinematics();
   t_ = t0;
   control_ = control;
 }

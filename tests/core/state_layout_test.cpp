@@ -4,6 +4,9 @@
 #include "molsph/core/sundials_handles.hpp"
 #include "molsph/core/state_layout.hpp"
 
+#include <span>
+#include <stdexcept>
+
 using namespace molsph;
 
 BOOST_AUTO_TEST_SUITE(state_layout)
@@ -33,6 +36,31 @@ BOOST_AUTO_TEST_CASE(three_dimensional_layout) {
   BOOST_TEST(layout.size() == 28);
   BOOST_TEST(layout.offset(StateBlock::position) == 12);
   BOOST_TEST(layout.offset(StateBlock::density) == 24);
+}
+
+// Integrators see the blocks only through the kinematic description (core/kinematic_layout.hpp).
+BOOST_AUTO_TEST_CASE(kinematic_views_name_the_blocks) {
+  SundialsContext ctx;
+  const StateLayout<2> layout{3};
+  SerialVector y(layout.size(), ctx), f(layout.size(), ctx);
+  const KinematicLayout kin = layout.kinematics();
+  const std::span<double> state(y.data(), static_cast<std::size_t>(y.size()));
+  BOOST_TEST(kin.size() == 15);
+  BOOST_TEST(kin.block_length() == 6);
+  BOOST_TEST(kin.velocity(state).data() == StateView<2>(layout, y.data()).v.data());
+  BOOST_TEST(kin.position(state).data() == StateView<2>(layout, y.data()).x.data());
+  BOOST_TEST(kin.rest(state).data() == StateView<2>(layout, y.data()).rho.data());
+  BOOST_TEST(kin.rest(state).size() == 3u);
+  // dx/dt - v: the XSPH increment, read from F's position block and the evaluated velocity.
+  StateView<2> s(layout, y.data()), d(layout, f.data());
+  s.v(0, 1) = 2.0;
+  d.x(0, 1) = 2.5;
+  const std::span<const double> rates(f.data(), static_cast<std::size_t>(f.size()));
+  const TransportCorrection du = kin.transport_correction(rates, kin.velocity(std::span<const double>(state)));
+  BOOST_TEST(du.size() == 6u);
+  BOOST_TEST(du[2] == 0.5);
+  BOOST_TEST(du[0] == 0.0);
+  BOOST_CHECK_THROW(KinematicLayout(3, {0, 1}, {1, 2}, {3, 0}), std::invalid_argument);
 }
 
 BOOST_AUTO_TEST_SUITE_END()

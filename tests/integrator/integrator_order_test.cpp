@@ -43,9 +43,9 @@ class Pendulum final : public OdeSystem {
   void check_state(double, const double* y) const override {
     if (!std::isfinite(y[0]) || !std::isfinite(y[1])) throw UnstableError("non-finite pendulum");
   }
-  [[nodiscard]] std::optional<KinematicStructure> kinematics() const override {
+  [[nodiscard]] std::optional<KinematicLayout> kinematics() const override {
     if (!kinematic_) return std::nullopt;
-    return KinematicStructure{0, 1, 1};
+    return KinematicLayout(2, {0, 1}, {1, 1}, {2, 0});  // y = (v, x), nothing else
   }
 
  private:

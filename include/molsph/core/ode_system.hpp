@@ -8,15 +8,9 @@
 #include <optional>
 #include <string>
 
-namespace molsph {
+#include "molsph/core/kinematic_layout.hpp"
 
-/// Where the kinematic blocks live, for integrators that exploit dx/dt ~ v (the paper's modified
-/// Euler and velocity Verlet). Offsets and lengths are in doubles; a generic ODE has none.
-struct KinematicStructure {
-  long velocity_offset = 0;
-  long position_offset = 0;
-  long block_length = 0;   // Dim * n: the velocity and the position blocks have the same length
-};
+namespace molsph {
 
 class OdeSystem {
  public:
@@ -37,8 +31,9 @@ class OdeSystem {
   /// the first particle that is not. Called by the drivers after every accepted step.
   virtual void check_state(double t, const double* y) const = 0;
 
-  /// Present for particle systems: lets integrators treat positions and velocities apart.
-  [[nodiscard]] virtual std::optional<KinematicStructure> kinematics() const { return std::nullopt; }
+  /// Present for particle systems: the named velocity, position and remaining blocks, so that
+  /// integrators treat positions and velocities apart without knowing the block order.
+  [[nodiscard]] virtual std::optional<KinematicLayout> kinematics() const { return std::nullopt; }
 
   /// Per-entry absolute-tolerance scale: atol_i = atol_for_block. Fills `out` (length size()).
   /// The default is uniform.

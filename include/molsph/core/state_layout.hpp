@@ -13,6 +13,8 @@
 #include <Eigen/Core>
 #include <cstddef>
 
+#include "molsph/core/kinematic_layout.hpp"
+
 namespace molsph {
 
 enum class StateBlock { velocity, position, density };
@@ -35,6 +37,11 @@ struct StateLayout {
   }
   [[nodiscard]] long length(StateBlock b) const {
     return b == StateBlock::density ? particles : Dim * particles;
+  }
+  [[nodiscard]] BlockRange range(StateBlock b) const { return {offset(b), length(b)}; }
+  /// The same blocks for the integrators, without the dimension: the density is "the rest".
+  [[nodiscard]] KinematicLayout kinematics() const {
+    return {size(), range(StateBlock::velocity), range(StateBlock::position), range(StateBlock::density)};
   }
 };
 

@@ -3,6 +3,8 @@
 // the state after each step and enforces the step floor. Subclasses implement one step.
 #pragma once
 
+#include <optional>
+#include <span>
 #include <vector>
 
 #include "molsph/integrator/integrator.hpp"
@@ -38,9 +40,13 @@ class FixedStepIntegrator : public Integrator {
     ++stats_.rhs_evaluations;
   }
 
+  /// The whole state y_, for the kinematic views.
+  [[nodiscard]] std::span<double> state() const { return {y_, static_cast<std::size_t>(n_)}; }
+
   OdeSystem* system_ = nullptr;
   double* y_ = nullptr;
   long n_ = 0;
+  std::optional<KinematicLayout> kinematics_;  // the system's, taken once when bound
   double t_ = 0.0;
   StepControl control_;
   IntegratorStats stats_;

@@ -103,10 +103,7 @@ class SphSystem final : public OdeSystem {
     }
   }
 
-  [[nodiscard]] std::optional<KinematicStructure> kinematics() const override {
-    return KinematicStructure{layout_.offset(StateBlock::velocity), layout_.offset(StateBlock::position),
-                              layout_.length(StateBlock::velocity)};
-  }
+  [[nodiscard]] std::optional<KinematicLayout> kinematics() const override { return layout_.kinematics(); }
 
   void absolute_tolerances(double atol_v, double atol_x, double atol_rho, double* out) const override {
     StateView<Dim> tol(layout_, out);
