@@ -1,5 +1,6 @@
 // RAII owners for the SUNDIALS objects molsph uses. All direct SUNDIALS object management lives
-// here and in src/integrator/sundials_*.cpp, so a SUNDIALS 7 upgrade touches few files.
+// here (the context and the serial vectors) and in the stepper adapter
+// (integrator/sundials_stepper.hpp), so a SUNDIALS 7 upgrade touches these two alone.
 #pragma once
 
 #include <memory>

@@ -7,26 +7,25 @@
 // reuses its last stage as f(y_{n+1}) (llnl/sundials issue #311, fixed in 6.6): Heun-Euler,
 // every ARK* table, Verner, Fehlberg 7(8) and RK4 then run as different, lower-order methods.
 // Such tables are run through ARKStep, which is not affected; the tests measure the orders.
+// The SUNDIALS calls themselves are in the adapter, sundials_stepper.hpp.
 #pragma once
 
-#include <exception>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "molsph/core/sundials_handles.hpp"
 #include "molsph/integrator/erk_tables.hpp"
 #include "molsph/integrator/integrator.hpp"
+#include "molsph/integrator/sundials_stepper.hpp"
 
 namespace molsph {
 
 class SundialsRungeKutta final : public Integrator {
  public:
-  enum class Stepper { erkstep, arkstep };
+  /// erkstep or arkstep (not cvode_adams).
+  using Stepper = SundialsStepper::Method;
 
   SundialsRungeKutta(std::string name, ErkTableInfo table, Stepper stepper);
-  ~SundialsRungeKutta() override;
-  SundialsRungeKutta(const SundialsRungeKutta&) = delete;
-  SundialsRungeKutta& operator=(const SundialsRungeKutta&) = delete;
 
   [[nodiscard]] std::string name() const override { return name_; }
   [[nodiscard]] Stepper stepper() const { return stepper_; }
@@ -45,27 +44,17 @@ class SundialsRungeKutta final : public Integrator {
  private:
   void create(OdeSystem& system, double t0, N_Vector y0, const StepControl& control);
 
-  static int rhs_trampoline(double t, N_Vector y, N_Vector ydot, void* user_data);
-  static void error_handler(int code, const char* module, const char* function, char* msg, void* data);
-
   std::string name_;
   ErkTableInfo table_;
   Stepper stepper_;
-  ARKodeButcherTable butcher_ = nullptr;
-  void* mem_ = nullptr;
+  std::unique_ptr<SundialsStepper> sundials_;
   OdeSystem* system_ = nullptr;
-  N_Vector y_ = nullptr;
-  SerialVector atol_;
+  double* y_ = nullptr;  // the state SUNDIALS advances
   StepControl control_;
   double t_ = 0.0;
   std::vector<double> last_ydot_;  // CFL mode: derivative of the last evaluation, for the step rule
   long extra_evaluations_ = 0;     // CFL mode: the evaluation at t0
   IntegratorStats before_;         // resumed: the statistics of the run up to t0
-  std::string last_rhs_error_, last_solver_message_;
-  std::exception_ptr pending_;
 };
-
-/// True when SUNDIALS 6.4's ERKStep would run this table wrongly (c_s = 1, last row of A != b).
-bool erkstep_misreads_as_fsal(const ErkTableInfo& table);
 
 }  // namespace molsph
