@@ -38,4 +38,10 @@ SerialVector SerialVector::clone() const {
   return copy;
 }
 
+void SerialVector::copy_from(N_Vector other) {
+  if (!v_ || !other || N_VGetLength_Serial(other) != N_VGetLength_Serial(v_))
+    throw std::invalid_argument("SerialVector::copy_from: vectors of different lengths");
+  N_VScale(1.0, other, v_);  // N_VScale with c = 1 is SUNDIALS' copy (a plain loop, exact)
+}
+
 }  // namespace molsph

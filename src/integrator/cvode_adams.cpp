@@ -4,18 +4,18 @@
 
 namespace molsph {
 
-void CvodeAdams::initialize(OdeSystem& system, double t0, N_Vector y0, const StepControl& control) {
+void CvodeAdams::initialize(OdeSystem& system, double t0, SerialVector& y0, const StepControl& control) {
   if (control.mode != StepControl::Mode::adaptive)
     throw InputError("integrator 'cvode-adams' is adaptive only: give --rtol (and optionally --atol), not --dt or --cfl");
   system_ = &system;
-  y_ = N_VGetArrayPointer_Serial(y0);
+  y_ = y0.data();
   t_ = t0;
   control_ = control;
   sundials_ = std::make_unique<SundialsStepper>(SundialsStepper::Method::cvode_adams, system, t0, y0, nullptr);
   sundials_->configure(control);
 }
 
-void CvodeAdams::resume(OdeSystem& system, double t0, N_Vector y0, const StepControl& control,
+void CvodeAdams::resume(OdeSystem& system, double t0, SerialVector& y0, const StepControl& control,
                         const IntegratorState& saved) {
   initialize(system, t0, y0, control);
   before_ = saved.stats;

@@ -5,28 +5,29 @@
 #include <fmt/format.h>
 
 #include "molsph/core/error.hpp"
+#include "molsph/core/sundials_handles.hpp"
 
 namespace molsph {
 
-void FixedStepIntegrator::bind(OdeSystem& system, double t0, N_Vector y0, const StepControl& control) {
+void FixedStepIntegrator::bind(OdeSystem& system, double t0, SerialVector& y0, const StepControl& control) {
   if (control.mode == StepControl::Mode::adaptive)
     throw InputError(fmt::format("integrator '{}' has no error estimate: give --dt or --cfl, not --rtol", name()));
   system_ = &system;
-  y_ = N_VGetArrayPointer_Serial(y0);
+  y_ = y0.data();
   n_ = system.size();
   kinematics_ = system.kinematics();
   t_ = t0;
   control_ = control;
 }
 
-void FixedStepIntegrator::initialize(OdeSystem& system, double t0, N_Vector y0,
+void FixedStepIntegrator::initialize(OdeSystem& system, double t0, SerialVector& y0,
                                      const StepControl& control) {
   bind(system, t0, y0, control);
   stats_ = {};
   setup();
 }
 
-void FixedStepIntegrator::resume(OdeSystem& system, double t0, N_Vector y0, const StepControl& control,
+void FixedStepIntegrator::resume(OdeSystem& system, double t0, SerialVector& y0, const StepControl& control,
                                  const IntegratorState& saved) {
   bind(system, t0, y0, control);
   stats_ = saved.stats;

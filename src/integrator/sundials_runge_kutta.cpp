@@ -12,7 +12,7 @@ namespace molsph {
 SundialsRungeKutta::SundialsRungeKutta(std::string name, ErkTableInfo table, Stepper stepper)
     : name_(std::move(name)), table_(std::move(table)), stepper_(stepper) {}
 
-void SundialsRungeKutta::initialize(OdeSystem& system, double t0, N_Vector y0, const StepControl& control) {
+void SundialsRungeKutta::initialize(OdeSystem& system, double t0, SerialVector& y0, const StepControl& control) {
   create(system, t0, y0, control);
   if (control.mode == StepControl::Mode::cfl) {
     last_ydot_.assign(static_cast<std::size_t>(system.size()), 0.0);
@@ -22,7 +22,7 @@ void SundialsRungeKutta::initialize(OdeSystem& system, double t0, N_Vector y0, c
   }
 }
 
-void SundialsRungeKutta::resume(OdeSystem& system, double t0, N_Vector y0, const StepControl& control,
+void SundialsRungeKutta::resume(OdeSystem& system, double t0, SerialVector& y0, const StepControl& control,
                                 const IntegratorState& saved) {
   create(system, t0, y0, control);
   before_ = saved.stats;
@@ -42,9 +42,9 @@ IntegratorState SundialsRungeKutta::save_state() const {
   return s;
 }
 
-void SundialsRungeKutta::create(OdeSystem& system, double t0, N_Vector y0, const StepControl& control) {
+void SundialsRungeKutta::create(OdeSystem& system, double t0, SerialVector& y0, const StepControl& control) {
   system_ = &system;
-  y_ = N_VGetArrayPointer_Serial(y0);
+  y_ = y0.data();
   t_ = t0;
   control_ = control;
   if (control.mode == StepControl::Mode::adaptive && table_.embedded_order == 0)

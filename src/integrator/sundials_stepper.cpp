@@ -35,7 +35,7 @@ int SundialsStepper::dispatch(int (*erk)(void*, A...), int (*ark)(void*, A...),
   return -1;
 }
 
-SundialsStepper::SundialsStepper(Method method, OdeSystem& system, double t0, N_Vector y0,
+SundialsStepper::SundialsStepper(Method method, OdeSystem& system, double t0, SerialVector& y0,
                                  const ErkTableInfo* table)
     : method_(method), system_(&system), y_(y0) {
   try {

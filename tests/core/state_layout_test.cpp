@@ -63,4 +63,15 @@ BOOST_AUTO_TEST_CASE(kinematic_views_name_the_blocks) {
   BOOST_CHECK_THROW(KinematicLayout(3, {0, 1}, {1, 2}, {3, 0}), std::invalid_argument);
 }
 
+BOOST_AUTO_TEST_CASE(copy_from_copies_without_allocating) {
+  SundialsContext ctx;
+  SerialVector a(4, ctx), b(4, ctx), c(3, ctx);
+  for (int i = 0; i < 4; ++i) a.data()[i] = 0.1 * i - 1e-300;
+  double* before = b.data();
+  b.copy_from(a);
+  BOOST_TEST(b.data() == before);
+  for (int i = 0; i < 4; ++i) BOOST_TEST(b.data()[i] == a.data()[i]);
+  BOOST_CHECK_THROW(c.copy_from(a), std::invalid_argument);
+}
+
 BOOST_AUTO_TEST_SUITE_END()

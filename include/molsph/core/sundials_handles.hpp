@@ -37,6 +37,9 @@ class SerialVector {
 
   /// A new vector of the same length and context holding a copy of the data.
   [[nodiscard]] SerialVector clone() const;
+  /// Overwrites this vector's data with `other`'s (same length; no allocation): the driver's
+  /// "last good state" copy.
+  void copy_from(N_Vector other);
 
   [[nodiscard]] N_Vector get() const { return v_; }
   operator N_Vector() const { return v_; }  // NOLINT(google-explicit-constructor)

@@ -15,14 +15,14 @@ namespace molsph {
 class CvodeAdams final : public Integrator {
  public:
   [[nodiscard]] std::string name() const override { return "cvode-adams"; }
-  void initialize(OdeSystem& system, double t0, N_Vector y0, const StepControl& control) override;
+  void initialize(OdeSystem& system, double t0, SerialVector& y0, const StepControl& control) override;
   void advance_to(double t_out) override;
   [[nodiscard]] double time() const override { return t_; }
   [[nodiscard]] IntegratorStats stats() const override;
   [[nodiscard]] IntegratorState save_state() const override { return {stats(), {}}; }
   /// A new CVODE from y0 at t0, at order 1 with the saved last step as its first try: the
   /// Nordsieck history is lost, so the result agrees with an uninterrupted run within rtol only.
-  void resume(OdeSystem& system, double t0, N_Vector y0, const StepControl& control,
+  void resume(OdeSystem& system, double t0, SerialVector& y0, const StepControl& control,
               const IntegratorState& saved) override;
 
  private:

@@ -13,13 +13,13 @@ namespace molsph {
 
 class FixedStepIntegrator : public Integrator {
  public:
-  void initialize(OdeSystem& system, double t0, N_Vector y0, const StepControl& control) override;
+  void initialize(OdeSystem& system, double t0, SerialVector& y0, const StepControl& control) override;
   void advance_to(double t_out) override;
   [[nodiscard]] double time() const override { return t_; }
   [[nodiscard]] IntegratorStats stats() const override { return stats_; }
   [[nodiscard]] IntegratorState save_state() const override { return {stats_, carried()}; }
   /// Bit for bit: the carried vectors are restored as they were, no evaluation is made.
-  void resume(OdeSystem& system, double t0, N_Vector y0, const StepControl& control,
+  void resume(OdeSystem& system, double t0, SerialVector& y0, const StepControl& control,
               const IntegratorState& saved) override;
 
  protected:
@@ -53,7 +53,7 @@ class FixedStepIntegrator : public Integrator {
 
  private:
   /// What initialize() and resume() share: refuses adaptive control, binds the system and y0.
-  void bind(OdeSystem& system, double t0, N_Vector y0, const StepControl& control);
+  void bind(OdeSystem& system, double t0, SerialVector& y0, const StepControl& control);
 };
 
 }  // namespace molsph

@@ -4,8 +4,6 @@
 // the state after every accepted step, and keeps the statistics the driver reports.
 #pragma once
 
-#include <nvector/nvector_serial.h>
-
 #include <functional>
 #include <limits>
 #include <memory>
@@ -14,6 +12,7 @@
 #include <vector>
 
 #include "molsph/core/ode_system.hpp"
+#include "molsph/core/sundials_handles.hpp"
 
 namespace molsph {
 
@@ -72,7 +71,7 @@ class Integrator {
   [[nodiscard]] virtual std::string name() const = 0;
 
   /// Takes the system and its initial state; the integrator keeps a reference to both.
-  virtual void initialize(OdeSystem& system, double t0, N_Vector y0, const StepControl& control) = 0;
+  virtual void initialize(OdeSystem& system, double t0, SerialVector& y0, const StepControl& control) = 0;
 
   /// Advances the state held in `y` (the vector given to initialize) to exactly t_out.
   /// Throws UnstableError (non-finite state, particle out of the domain, step collapse).
@@ -89,7 +88,7 @@ class Integrator {
   /// SUNDIALS table at a fixed or CFL step continue bit for bit; an adaptive SUNDIALS stepper
   /// restarts from y0 with the saved last step as its first one (its error and order history
   /// is lost), so its result agrees with an uninterrupted run within the tolerance only.
-  virtual void resume(OdeSystem& system, double t0, N_Vector y0, const StepControl& control,
+  virtual void resume(OdeSystem& system, double t0, SerialVector& y0, const StepControl& control,
                       const IntegratorState& saved) = 0;
 
  protected:

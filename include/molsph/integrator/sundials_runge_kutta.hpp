@@ -29,7 +29,7 @@ class SundialsRungeKutta final : public Integrator {
 
   [[nodiscard]] std::string name() const override { return name_; }
   [[nodiscard]] Stepper stepper() const { return stepper_; }
-  void initialize(OdeSystem& system, double t0, N_Vector y0, const StepControl& control) override;
+  void initialize(OdeSystem& system, double t0, SerialVector& y0, const StepControl& control) override;
   void advance_to(double t_out) override;
   [[nodiscard]] double time() const override { return t_; }
   [[nodiscard]] IntegratorStats stats() const override;
@@ -38,11 +38,11 @@ class SundialsRungeKutta final : public Integrator {
   /// At a fixed or CFL step this is bit for bit: the first stage f(t0, y0) is evaluated afresh
   /// (one evaluation more than an uninterrupted run counts), and the CFL rule reads the saved
   /// derivative. Adaptive, the saved last step is the first step tried.
-  void resume(OdeSystem& system, double t0, N_Vector y0, const StepControl& control,
+  void resume(OdeSystem& system, double t0, SerialVector& y0, const StepControl& control,
               const IntegratorState& saved) override;
 
  private:
-  void create(OdeSystem& system, double t0, N_Vector y0, const StepControl& control);
+  void create(OdeSystem& system, double t0, SerialVector& y0, const StepControl& control);
 
   std::string name_;
   ErkTableInfo table_;

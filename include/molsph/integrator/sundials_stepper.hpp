@@ -29,7 +29,7 @@ class SundialsStepper {
 
   /// A stepper of `method` for `system` from y0 at t0, advancing y0 in place. ERKStep and
   /// ARKStep run `table` (required for them, ignored by CVODE). No evaluation is made here.
-  SundialsStepper(Method method, OdeSystem& system, double t0, N_Vector y0, const ErkTableInfo* table);
+  SundialsStepper(Method method, OdeSystem& system, double t0, SerialVector& y0, const ErkTableInfo* table);
   ~SundialsStepper();
   SundialsStepper(const SundialsStepper&) = delete;  // SUNDIALS holds `this` as its user data
   SundialsStepper& operator=(const SundialsStepper&) = delete;
