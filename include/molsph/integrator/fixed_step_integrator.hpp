@@ -3,6 +3,8 @@
 // the state after each step and enforces the step floor. Subclasses implement one step.
 #pragma once
 
+#include <optional>
+#include <span>
 #include <vector>
 
 #include "molsph/integrator/integrator.hpp"
@@ -11,13 +13,13 @@ namespace molsph {
 
 class FixedStepIntegrator : public Integrator {
  public:
-  void initialize(OdeSystem& system, double t0, N_Vector y0, const StepControl& control) override;
+  void initialize(OdeSystem& system, double t0, SerialVector& y0, const StepControl& control) override;
   void advance_to(double t_out) override;
   [[nodiscard]] double time() const override { return t_; }
   [[nodiscard]] IntegratorStats stats() const override { return stats_; }
   [[nodiscard]] IntegratorState save_state() const override { return {stats_, carried()}; }
   /// Bit for bit: the carried vectors are restored as they were, no evaluation is made.
-  void resume(OdeSystem& system, double t0, N_Vector y0, const StepControl& control,
+  void resume(OdeSystem& system, double t0, SerialVector& y0, const StepControl& control,
               const IntegratorState& saved) override;
 
  protected:
@@ -38,16 +40,20 @@ class FixedStepIntegrator : public Integrator {
     ++stats_.rhs_evaluations;
   }
 
+  /// The whole state y_, for the kinematic views.
+  [[nodiscard]] std::span<double> state() const { return {y_, static_cast<std::size_t>(n_)}; }
+
   OdeSystem* system_ = nullptr;
   double* y_ = nullptr;
   long n_ = 0;
+  std::optional<KinematicLayout> kinematics_;  // the system's, taken once when bound
   double t_ = 0.0;
   StepControl control_;
   IntegratorStats stats_;
 
  private:
   /// What initialize() and resume() share: refuses adaptive control, binds the system and y0.
-  void bind(OdeSystem& system, double t0, N_Vector y0, const StepControl& control);
+  void bind(OdeSystem& system, double t0, SerialVector& y0, const StepControl& control);
 };
 
 }  // namespace molsph
