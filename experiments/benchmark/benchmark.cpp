@@ -131,9 +131,9 @@ int main(int argc, char** argv) {
     for (const auto& scene : scenes)
       for (const auto& form : forms)
         for (const auto& search : searches) {
-          SceneSetup s1 = make_setup(scene, rhs_size, form, "input");
+          SceneSetup<2> s1 = make_setup(scene, rhs_size, form, "input");
           const RhsCost c = measure_rhs(s1, form, search, seconds);
-          SceneSetup s2 = make_setup(scene, rhs_size, form, "input");
+          SceneSetup<2> s2 = make_setup(scene, rhs_size, form, "input");
           const RunCost r = measure_run(s2, form, search, steps_for(rhs_size, quick));
           const double pp = static_cast<double>(c.pairs);
           const double pairs_run = pp * r.rhs_per_step / r.step_cpu;
@@ -179,9 +179,9 @@ int main(int argc, char** argv) {
         for (int rep = 0; rep < thread_reps; ++rep)
           for (int t = 1; t <= 2; ++t) {
             set_threads(t);
-            SceneSetup s1 = make_setup(scene, thread_size, form, "input");
+            SceneSetup<2> s1 = make_setup(scene, thread_size, form, "input");
             const RhsCost c = measure_rhs(s1, form, "cell-list", seconds);
-            SceneSetup s2 = make_setup(scene, thread_size, form, "input");
+            SceneSetup<2> s2 = make_setup(scene, thread_size, form, "input");
             const RunCost r = measure_run(s2, form, "cell-list", steps_for(thread_size, quick));
             n = c.particles;
             auto& l = loops[t - 1];
@@ -239,7 +239,7 @@ int main(int argc, char** argv) {
         for (const auto& form : forms) {
           std::vector<double> ns, ts, ws;
           for (long size : scaling_sizes) {
-            SceneSetup s = make_setup(scene, size, form, "input");
+            SceneSetup<2> s = make_setup(scene, size, form, "input");
             const RunCost r = measure_run(s, form, search, steps_for(size, quick));
             const double pp = static_cast<double>(r.pairs);
             fmt::print("{:<10} {:<19} {:<10} {:>8} {:>6} {:>10.3f} {:>10.3f} {:>7.3f} {:>10.3e} {:>10.3e}\n", scene,
@@ -280,9 +280,9 @@ int main(int argc, char** argv) {
         RhsCost base;
         double base_step = 0;
         for (const auto& order : orders) {
-          SceneSetup s1 = make_setup(scene, size, "standard", order);
+          SceneSetup<2> s1 = make_setup(scene, size, "standard", order);
           const RhsCost c = measure_rhs(s1, "standard", "cell-list", seconds);
-          SceneSetup s2 = make_setup(scene, size, "standard", order);
+          SceneSetup<2> s2 = make_setup(scene, size, "standard", order);
           const RunCost r = measure_run(s2, "standard", "cell-list", steps_for(size, quick));
           if (order == "input") base = c, base_step = r.step_cpu;
           fmt::print("{:<10} {:>8} {:<9} {:>10.3f} {:>7.3f} {:>10.3f} {:>7.3f} {:>10.3f} {:>7.3f} {:>10.3f} {:>7.3f}\n",

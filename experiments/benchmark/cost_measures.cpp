@@ -17,7 +17,8 @@
 namespace molsph::bench {
 
 /// "input", "cells", "morton", "hilbert", or "shuffled" (a fixed-seed random permutation).
-void reorder(SceneSetup& s, const std::string& order) {
+template <int Dim>
+void reorder(SceneSetup<Dim>& s, const std::string& order) {
   if (order == "input") return;
   std::vector<long> perm;
   if (order == "shuffled") {
@@ -33,27 +34,28 @@ void reorder(SceneSetup& s, const std::string& order) {
 
 /// The scene at about `particles` fluid particles: the drop's ring layout, or the dam break's
 /// 1 m x 2 m column at dx = 1 / round(sqrt(N / 2)) (2 m^2 fluid particles for m columns).
-SceneSetup make_setup(const std::string& scene_name, long particles, const std::string& formulation,
+SceneSetup<2> make_setup(const std::string& scene_name, long particles, const std::string& formulation,
                       const std::string& order) {
   const bool drop = scene_name == "drop";
-  const Scene& scene = find_scene(drop ? "elliptical-drop" : "dam-break");
+  const SceneOf<2>& scene = as_scene_of<2>(find_scene(drop ? "elliptical-drop" : "dam-break"));
   const long m = std::max(2L, std::lround(std::sqrt(0.5 * static_cast<double>(particles))));
   const std::string size =
       drop ? fmt::format("particles={}", particles) : fmt::format("dx={:.17g}", 1.0 / static_cast<double>(m));
-  SceneSetup s = build_scene(scene, scene_parameters(scene, formulation, {size}));
+  SceneSetup<2> s = build_scene(scene, scene_parameters(scene, formulation, {size}));
   reorder(s, order);
   return s;
 }
 
-RhsCost measure_rhs(SceneSetup& s, const std::string& formulation, const std::string& search, double seconds,
+template <int Dim>
+RhsCost measure_rhs(SceneSetup<Dim>& s, const std::string& formulation, const std::string& search, double seconds,
                     bool parts) {
   auto sys = make_system(s, SystemChoices{formulation, "cubic-spline", search, 0.0});
   std::vector<double> y(static_cast<std::size_t>(sys->size())), f(y.size());
   load_initial_state(s, sys->layout(), y.data());
-  const ConstStateView<2> yv(sys->layout(), y.data());
-  StateView<2> dydt(sys->layout(), f.data());
+  const ConstStateView<Dim> yv(sys->layout(), y.data());
+  StateView<Dim> dydt(sys->layout(), f.data());
   NeighbourList list;
-  auto finder = make_neighbour_search<2>(search);
+  auto finder = make_neighbour_search<Dim>(search);
   const double support = 2.0 * s.model->h;
   finder->build(yv.x, support, list);
   RhsCost c;
@@ -70,7 +72,8 @@ RhsCost measure_rhs(SceneSetup& s, const std::string& formulation, const std::st
 
 struct StopRun {};
 
-RunCost measure_run(SceneSetup& s, const std::string& formulation, const std::string& search, long steps,
+template <int Dim>
+RunCost measure_run(SceneSetup<Dim>& s, const std::string& formulation, const std::string& search, long steps,
                     bool count_pairs) {
   auto sys = make_system(s, SystemChoices{formulation, "cubic-spline", search, 0.1});
   SundialsContext ctx;
@@ -108,7 +111,7 @@ RunCost measure_run(SceneSetup& s, const std::string& formulation, const std::st
   r.particles = sys->layout().particles;
   if (count_pairs) {  // pairs within the support (not the list's support + skin) at the end state
     NeighbourList list;
-    make_neighbour_search<2>("cell-list")->build(ConstStateView<2>(sys->layout(), y.data()).x, 2.0 * s.model->h, list);
+    make_neighbour_search<Dim>("cell-list")->build(ConstStateView<Dim>(sys->layout(), y.data()).x, 2.0 * s.model->h, list);
     r.pairs = list.pairs() - r.particles;
   }
   if (std::getenv("MOLSPH_BENCH_MEMORY_DETAIL") != nullptr)
@@ -143,8 +146,16 @@ double loglog_slope(const std::vector<double>& x, const std::vector<double>& y) 
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
+// The benchmark's scenes are the paper's 2-D ones; the measures are dimension-free.
+template void reorder<2>(SceneSetup<2>&, const std::string&);
+template void reorder<3>(SceneSetup<3>&, const std::string&);
+template RhsCost measure_rhs<2>(SceneSetup<2>&, const std::string&, const std::string&, double, bool);
+template RhsCost measure_rhs<3>(SceneSetup<3>&, const std::string&, const std::string&, double, bool);
+template RunCost measure_run<2>(SceneSetup<2>&, const std::string&, const std::string&, long, bool);
+template RunCost measure_run<3>(SceneSetup<3>&, const std::string&, const std::string&, long, bool);
+
 int memory_probe(const std::string& scene, const std::string& formulation, long n) {
-  SceneSetup s = make_setup(scene, n, formulation, "input");
+  SceneSetup<2> s = make_setup(scene, n, formulation, "input");
   if (std::getenv("MOLSPH_BENCH_MEMORY_DETAIL") != nullptr) fmt::print(stderr, "after set-up VmHWM {} kB\n", vm_hwm_kb());
   const RunCost r = measure_run(s, formulation, "cell-list", 3, false);
   fmt::print("{} {}\n", vm_hwm_kb(), r.particles);

@@ -1,6 +1,7 @@
 // What the benchmark measures: the scenes at a given size and particle order, the cost of one
 // right-hand side (search, pair loops, whole), the cost of a step inside a run, composed
-// through system/make_system.hpp as the driver composes a run.
+// through system/make_system.hpp as the driver composes a run. The measures take a scene of
+// either dimension (instantiated for 2-D and 3-D); the scenes measured are the paper's 2-D ones.
 #pragma once
 
 #include <string>
@@ -12,11 +13,12 @@
 namespace molsph::bench {
 
 /// "input", "cells", "morton", "hilbert", or "shuffled" (a fixed-seed random permutation).
-void reorder(SceneSetup& s, const std::string& order);
+template <int Dim>
+void reorder(SceneSetup<Dim>& s, const std::string& order);
 
 /// The scene at about `particles` fluid particles: the drop's ring layout, or the dam break's
 /// 1 m x 2 m column at dx = 1 / round(sqrt(N / 2)) (2 m^2 fluid particles for m columns).
-SceneSetup make_setup(const std::string& scene_name, long particles, const std::string& formulation,
+SceneSetup<2> make_setup(const std::string& scene_name, long particles, const std::string& formulation,
                       const std::string& order);
 
 /// One evaluation's parts with a fresh search (skin 0).
@@ -34,9 +36,11 @@ struct RunCost {
   std::vector<double> thread_cpu;  // CPU seconds a step of each OpenMP thread (0 = the master)
 };
 
-RhsCost measure_rhs(SceneSetup& s, const std::string& formulation, const std::string& search, double seconds,
+template <int Dim>
+RhsCost measure_rhs(SceneSetup<Dim>& s, const std::string& formulation, const std::string& search, double seconds,
                     bool parts = true);
-RunCost measure_run(SceneSetup& s, const std::string& formulation, const std::string& search, long steps,
+template <int Dim>
+RunCost measure_run(SceneSetup<Dim>& s, const std::string& formulation, const std::string& search, long steps,
                     bool count_pairs = true);
 
 /// Steps timed at N particles (enough to amortise list rebuilds at small N, few at 1e6).

@@ -25,6 +25,7 @@
 #include "molsph/driver/interrupt.hpp"
 #include "molsph/driver/progress.hpp"
 #include "molsph/driver/run_options.hpp"
+#include "molsph/driver/run_parameters.hpp"
 #include "molsph/driver/runaway_guard.hpp"
 #include "molsph/integrator/registry.hpp"
 #include "molsph/io/atomic_file.hpp"
@@ -40,34 +41,12 @@
 namespace molsph {
 namespace {
 
-constexpr int D = kSceneDim;
-
-ParameterSet resolve_parameters(const Scene& scene, const std::string& formulation,
-                                const std::vector<std::string>& assignments) {
-  ParameterSet params = scene_parameters(scene, formulation);
-  declare_runaway_parameters(params);
-  for (const auto& a : assignments) params.set_assignment(a);
-  return params;
-}
-
-}  // namespace
-
-std::string scene_help(const std::string& scene_name, const std::string& formulation) {
-  const Scene& scene = find_scene(scene_name);
-  const ParameterSet params = resolve_parameters(scene, formulation, {});
-  return fmt::format("{}: {}\ndefault --t-end {} s\n\nkeys for --set KEY=VALUE (formulation '{}'):\n{}",
-                     scene.name(), scene.description(), scene.default_t_end(), formulation, params.help());
-}
-
-RunResult run_from(const RunOptions& o, const Checkpoint* from) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  // First of all, so that a signal at any moment from here on ends the run cleanly (before its
-  // first step: at that step, or with nothing written if the run is refused).
-  const InterruptGuard interrupts;
-
+/// The run of a D-dimensional scene (run_from dispatches on the scene's dimension).
+template <int D>
+RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D>& scene,
+                    std::chrono::steady_clock::time_point wall_start) {
   // Validate everything before any particle is made.
-  const Scene& scene = find_scene(o.scene);
-  ParameterSet params = resolve_parameters(scene, o.formulation, o.assignments);
+  ParameterSet params = run_parameters(scene, o.formulation, o.assignments);
   auto integrator = make_integrator(o.integrator);
   const SystemChoices choices{o.formulation, o.kernel, o.neighbour_search, o.neighbour_skin};
   require_known_choices(choices);
@@ -91,7 +70,7 @@ RunResult run_from(const RunOptions& o, const Checkpoint* from) {
   const auto final_path = o.output / "final.csv";
   const auto checkpoint_path = o.output / "checkpoint";
 
-  SceneSetup setup = build_scene(scene, params);  // refuses invalid geometry before any output exists
+  SceneSetup<D> setup = build_scene(scene, params);  // refuses invalid geometry before any output exists
   const std::vector<long> ids = order_particles(setup, params);  // ids[k]: scene's number of particle k
   const long n = setup.model->particles();
   const std::unique_ptr<SphSystem<D>> composed = make_system(setup, choices);
@@ -101,7 +80,7 @@ RunResult run_from(const RunOptions& o, const Checkpoint* from) {
   SerialVector y(system.size(), ctx);
   load_initial_state(setup, system.layout(), y.data());
   // E(0) and the energy scale from the scene's initial state, also when resuming.
-  RunawayGuard guard(runaway_limits(params), *setup.diagnostics, ConstStateView<D>(system.layout(), y.data()));
+  RunawayGuard<D> guard(runaway_limits(params), *setup.diagnostics, ConstStateView<D>(system.layout(), y.data()));
   if (from) {
     if (from->particles != n || static_cast<long>(from->state.size()) != system.size())
       throw InputError(fmt::format("checkpoint '{}' holds {} particles; its configuration builds {}",
@@ -125,7 +104,7 @@ RunResult run_from(const RunOptions& o, const Checkpoint* from) {
     throw InputError(fmt::format("checkpoint '{}' is corrupt: its options are not the run its configuration records",
                                  checkpoint_path.string()));
 
-  SceneDiagnostics& diag = *setup.diagnostics;
+  SceneDiagnostics<D>& diag = *setup.diagnostics;
   if (from) {
     diag.restore_running_state(from->diagnostics);
     guard.restore_running_state(from->runaway_guard, checkpoint_path.string());
@@ -240,7 +219,7 @@ RunResult run_from(const RunOptions& o, const Checkpoint* from) {
     row.push_back(st.last_dt);
     series += fmt::format("{:.17g}\n", fmt::join(row, ","));
     write_file_atomically(series_path, series);
-    N_VScale(1.0, y, last_good);
+    last_good.copy_from(y);
     t_good = t;
   };
 
@@ -391,6 +370,18 @@ RunResult run_from(const RunOptions& o, const Checkpoint* from) {
     overwrite_file(summary_path, summary_text(result.status));
   }
   return result;
+}
+
+}  // namespace
+
+RunResult run_from(const RunOptions& o, const Checkpoint* from) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  // First of all, so that a signal at any moment from here on ends the run cleanly (before its
+  // first step: at that step, or with nothing written if the run is refused).
+  const InterruptGuard interrupts;
+  const Scene& scene = find_scene(o.scene);
+  if (scene.dimension() == 3) return run_scene(o, from, as_scene_of<3>(scene), wall_start);
+  return run_scene(o, from, as_scene_of<2>(scene), wall_start);
 }
 
 RunResult run_simulation(const RunOptions& o) { return run_from(o, nullptr); }

@@ -25,7 +25,9 @@ RunawayLimits runaway_limits(const ParameterSet& p) {
   return {p.choice("runaway_guard") == "on", p.real("energy_growth_limit"), p.real("step_crawl_fraction")};
 }
 
-RunawayGuard::RunawayGuard(RunawayLimits limits, const SceneDiagnostics& diagnostics, const ConstStateView<kSceneDim>& y0)
+template <int Dim>
+RunawayGuard<Dim>::RunawayGuard(RunawayLimits limits, const SceneDiagnostics<Dim>& diagnostics,
+                                const ConstStateView<Dim>& y0)
     : limits_(limits),
       diagnostics_(&diagnostics),
       max_rise_(std::nan("")),
@@ -40,7 +42,8 @@ RunawayGuard::RunawayGuard(RunawayLimits limits, const SceneDiagnostics& diagnos
                                  e0_, scale_.name, scale_.value));
 }
 
-void RunawayGuard::fail(const std::string& what, const ConstStateView<kSceneDim>& y) const {
+template <int Dim>
+void RunawayGuard<Dim>::fail(const std::string& what, const ConstStateView<Dim>& y) const {
   long fastest = -1;
   double v2 = -1.0;
   for (long i = 0; i < y.particles(); ++i)
@@ -51,7 +54,8 @@ void RunawayGuard::fail(const std::string& what, const ConstStateView<kSceneDim>
   throw UnstableError(fmt::format("{}; fastest particle {} at {:.4g} m/s", what, fastest, std::sqrt(v2)), fastest);
 }
 
-void RunawayGuard::check(const AcceptedStep& step, const ConstStateView<kSceneDim>& y) {
+template <int Dim>
+void RunawayGuard<Dim>::check(const AcceptedStep& step, const ConstStateView<Dim>& y) {
   if (!limits_.enabled) return;
   if (step.stats.steps % kStoredEnergyEvery == 0 || step.ends_on_output)
     stored_energy_ = diagnostics_->stored_energy(y);
@@ -85,14 +89,16 @@ void RunawayGuard::check(const AcceptedStep& step, const ConstStateView<kSceneDi
   steps_.add(dt);
 }
 
-std::vector<double> RunawayGuard::running_state() const {
+template <int Dim>
+std::vector<double> RunawayGuard<Dim>::running_state() const {
   std::vector<double> s = {max_rise_, min_ratio_, stored_energy_};
   const auto h = steps_.state();
   s.insert(s.end(), h.begin(), h.end());
   return s;
 }
 
-void RunawayGuard::restore_running_state(const std::vector<double>& s, const std::string& source) {
+template <int Dim>
+void RunawayGuard<Dim>::restore_running_state(const std::vector<double>& s, const std::string& source) {
   if (s.size() < 3 || !steps_.restore(std::vector<double>(s.begin() + 3, s.end())))
     throw InputError(fmt::format("checkpoint '{}' carries a malformed runaway-guard state ({} values)", source,
                                  s.size()));
@@ -100,5 +106,8 @@ void RunawayGuard::restore_running_state(const std::vector<double>& s, const std
   min_ratio_ = s[1];
   stored_energy_ = s[2];
 }
+
+template class RunawayGuard<2>;
+template class RunawayGuard<3>;
 
 }  // namespace molsph

@@ -70,8 +70,9 @@ std::string base64_encode(const unsigned char* data, std::size_t size) {
   return out;
 }
 
-std::string vtp_text(double t, const ConstStateView<2>& y, const SphModel<2>& model,
-                     const Eigen::Matrix<double, 2, Eigen::Dynamic>& boundary, const std::vector<long>* ids) {
+template <int Dim>
+std::string vtp_text(double t, const ConstStateView<Dim>& y, const SphModel<Dim>& model,
+                     const Eigen::Matrix<double, Dim, Eigen::Dynamic>& boundary, const std::vector<long>* ids) {
   const long nf = y.particles(), nb = boundary.cols(), n = nf + nb;
   const auto un = static_cast<std::size_t>(n);
   std::vector<double> points(3 * un, 0.0), velocity(3 * un, 0.0), density(un), pressure(un, 0.0);
@@ -79,18 +80,17 @@ std::string vtp_text(double t, const ConstStateView<2>& y, const SphModel<2>& mo
   std::vector<std::int64_t> id(un), connectivity(un), offsets(un);
   for (long i = 0; i < nf; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    points[3 * k] = y.x(0, i);
-    points[3 * k + 1] = y.x(1, i);
-    velocity[3 * k] = y.v(0, i);
-    velocity[3 * k + 1] = y.v(1, i);
+    for (int d = 0; d < Dim; ++d) {  // VTK points are 3-D: z stays 0 in 2-D
+      points[3 * k + static_cast<std::size_t>(d)] = y.x(d, i);
+      velocity[3 * k + static_cast<std::size_t>(d)] = y.v(d, i);
+    }
     density[k] = y.rho[i];
     pressure[k] = model.eos.pressure(y.rho[i]);
     id[k] = ids != nullptr ? (*ids)[k] : i;
   }
   for (long b = 0; b < nb; ++b) {
     const auto k = static_cast<std::size_t>(nf + b);
-    points[3 * k] = boundary(0, b);
-    points[3 * k + 1] = boundary(1, b);
+    for (int d = 0; d < Dim; ++d) points[3 * k + static_cast<std::size_t>(d)] = boundary(d, b);
     density[k] = model.eos.rho0;
     kind[k] = 1;
     id[k] = b;
@@ -143,8 +143,9 @@ VtkWriter::VtkWriter(std::filesystem::path folder, bool enabled, std::vector<std
   if (!written_.empty()) write_collection();
 }
 
-void VtkWriter::write(double t, const ConstStateView<2>& y, const SphModel<2>& model,
-                      const Eigen::Matrix<double, 2, Eigen::Dynamic>& boundary, const std::vector<long>* ids) {
+template <int Dim>
+void VtkWriter::write(double t, const ConstStateView<Dim>& y, const SphModel<Dim>& model,
+                      const Eigen::Matrix<double, Dim, Eigen::Dynamic>& boundary, const std::vector<long>* ids) {
   if (!enabled_) return;
   const std::string relative = fmt::format("vtk/particles_{:06d}.vtp", written_.size());
   write_file_atomically(folder_ / relative, vtp_text(t, y, model, boundary, ids));
@@ -162,5 +163,14 @@ void VtkWriter::write_collection() const {
   pvd += "  </Collection>\n</VTKFile>\n";
   write_file_atomically(collection_path(), pvd);
 }
+
+template std::string vtp_text<2>(double, const ConstStateView<2>&, const SphModel<2>&,
+                                 const Eigen::Matrix<double, 2, Eigen::Dynamic>&, const std::vector<long>*);
+template std::string vtp_text<3>(double, const ConstStateView<3>&, const SphModel<3>&,
+                                 const Eigen::Matrix<double, 3, Eigen::Dynamic>&, const std::vector<long>*);
+template void VtkWriter::write<2>(double, const ConstStateView<2>&, const SphModel<2>&,
+                                  const Eigen::Matrix<double, 2, Eigen::Dynamic>&, const std::vector<long>*);
+template void VtkWriter::write<3>(double, const ConstStateView<3>&, const SphModel<3>&,
+                                  const Eigen::Matrix<double, 3, Eigen::Dynamic>&, const std::vector<long>*);
 
 }  // namespace molsph

@@ -134,7 +134,7 @@ Vectors2 boundary_particles(const DamBreakGeometry& g) {
   for (std::size_t k = 0; k + 1 < vertices.size(); ++k)
     if ((vertices[k + 1] - vertices[k]).norm() > 0.0) add_segment(pts, vertices[k], vertices[k + 1], s);
   pts.push_back(vertices.back());  // each segment leaves its end out: close the last one
-  Vectors2 out(kSceneDim, static_cast<long>(pts.size()));
+  Vectors2 out(2, static_cast<long>(pts.size()));
   for (std::size_t k = 0; k < pts.size(); ++k) out.col(static_cast<long>(k)) = pts[k];
   return out;
 }
@@ -150,7 +150,7 @@ TankPlace tank_place(const DamBreakGeometry& g, double x, double y) {
   return TankPlace::inside;
 }
 
-std::string TankContainment::violation(const Eigen::Matrix<double, kSceneDim, 1>& x) const {
+std::string TankContainment::violation(const Eigen::Matrix<double, 2, 1>& x) const {
   switch (tank_place(g_, x[0], x[1])) {
     case TankPlace::inside: return {};
     case TankPlace::penetrated:
@@ -164,26 +164,26 @@ std::string TankContainment::violation(const Eigen::Matrix<double, kSceneDim, 1>
 // ---- diagnostics -------------------------------------------------------------------------------
 
 DamBreakDiagnostics::DamBreakDiagnostics(const DamBreakGeometry& geometry, double gravity,
-                                         std::shared_ptr<const SphModel<kSceneDim>> model, Vectors2 boundary,
+                                         std::shared_ptr<const SphModel<2>> model, Vectors2 boundary,
                                          LennardJonesLaw law)
     : g_(geometry), gravity_(gravity), model_(std::move(model)), wall_(boundary, law),
       boundary_count_(boundary.cols()) {}
 
-double DamBreakDiagnostics::mechanical_energy(const ConstStateView<kSceneDim>& y) const {
+double DamBreakDiagnostics::mechanical_energy(const ConstStateView<2>& y) const {
   const auto& m = model_->mass;
   double e = 0.0;
   for (long i = 0; i < y.particles(); ++i) e += m[i] * (0.5 * y.v.col(i).squaredNorm() + gravity_ * y.x(1, i));
   return e;
 }
 
-double DamBreakDiagnostics::stored_energy(const ConstStateView<kSceneDim>& y) const {
+double DamBreakDiagnostics::stored_energy(const ConstStateView<2>& y) const {
   const auto& m = model_->mass;
   double e = 0.0;
   for (long i = 0; i < y.particles(); ++i) e += m[i] * model_->eos.internal_energy(y.rho[i]);
   return e + wall_.potential_energy(y, m);
 }
 
-EnergyScale DamBreakDiagnostics::energy_scale(const ConstStateView<kSceneDim>& y0) const {
+EnergyScale DamBreakDiagnostics::energy_scale(const ConstStateView<2>& y0) const {
   const auto& m = model_->mass;
   double pe = 0.0;
   for (long i = 0; i < y0.particles(); ++i) pe += m[i] * gravity_ * y0.x(1, i);
@@ -197,7 +197,7 @@ std::vector<std::string> DamBreakDiagnostics::columns() const {
   return c;
 }
 
-std::vector<double> DamBreakDiagnostics::measure(double t, const ConstStateView<kSceneDim>& y) {
+std::vector<double> DamBreakDiagnostics::measure(double t, const ConstStateView<2>& y) {
   const auto& m = model_->mass;
   const double dx = g_.dx;
   double front = 0.0, column = 0.0, runup = 0.0, ke = 0.0, pe = 0.0, ie = 0.0;
@@ -337,7 +337,7 @@ DamBreakGeometry DamBreakScene::geometry(const ParameterSet& p) const {
   return g;
 }
 
-SceneSetup DamBreakScene::build(const ParameterSet& p) const {
+SceneSetup<2> DamBreakScene::build(const ParameterSet& p) const {
   const DamBreakGeometry g = geometry(p);  // validated: nothing is made for a bad geometry
   const double grav = p.real("gravity");
   if (!(grav > 0.0))
@@ -346,7 +346,7 @@ SceneSetup DamBreakScene::build(const ParameterSet& p) const {
   const double v_max = std::sqrt(2.0 * grav * H);  // free fall from the top of the column
   const LennardJonesLaw law{p.real("lj_D") > 0.0 ? p.real("lj_D") : 5.0 * grav * H, g.r0};
 
-  auto model = std::make_shared<SphModel<kSceneDim>>();
+  auto model = std::make_shared<SphModel<2>>();
   model->eos.rho0 = p.real("rho0");
   model->eos.gamma = p.real("gamma");
   model->eos.B = TaitEos::stiffness_for(p.real("c0_factor") * v_max, model->eos.rho0, model->eos.gamma);
@@ -359,9 +359,9 @@ SceneSetup DamBreakScene::build(const ParameterSet& p) const {
   if (p.choice("wall_failure") == "stop") model->containment = std::make_shared<TankContainment>(g);
 
   const long nx = g.columns(), ny = g.rows(), n = nx * ny;
-  SceneSetup s;
-  s.x.resize(kSceneDim, n);
-  s.v = Vectors2::Zero(kSceneDim, n);
+  SceneSetup<2> s;
+  s.x.resize(2, n);
+  s.v = Vectors2::Zero(2, n);
   s.rho.resize(n);
   // Hydrostatic start: dp/dy = -rho(p) g with the Tait rho(p) integrates exactly to
   //   P^((gamma-1)/gamma) = 1 + (gamma-1)/gamma * rho0 g (H - y) / B,   P = 1 + p / B,
@@ -379,8 +379,8 @@ SceneSetup DamBreakScene::build(const ParameterSet& p) const {
   model->mass = s.rho * (dx * dx);  // each particle owns a dx^2 cell of the column at its density
 
   s.boundary = boundary_particles(g);
-  s.forces.push_back(std::make_unique<Gravity<kSceneDim>>(Gravity<kSceneDim>::downward(grav)));
-  s.forces.push_back(std::make_unique<LennardJonesWall<kSceneDim>>(s.boundary, law));
+  s.forces.push_back(std::make_unique<Gravity<2>>(Gravity<2>::downward(grav)));
+  s.forces.push_back(std::make_unique<LennardJonesWall<2>>(s.boundary, law));
   s.model = model;
   s.layout_note = fmt::format("{} fluid particles on a {} x {} lattice (dx = {:.6g} m), {} boundary particles at "
                               "spacing <= {:.6g} m",

@@ -32,9 +32,9 @@ long ring_count(long rings, double ds, double radius) {
 /// affine flow whatever the layout) and from the extreme particles (PySPH's measure), the
 /// exact solution, and the kinetic energy. The masses are read from the shared model, so a
 /// renumbering of the particles after the scene is built (scene/particle_order.hpp) reaches them.
-class DropDiagnostics final : public SceneDiagnostics {
+class DropDiagnostics final : public SceneDiagnostics<2> {
  public:
-  DropDiagnostics(const SceneSetup& s, double A0) : model_(s.model), exact_(A0), rho0_(s.model->eos.rho0) {
+  DropDiagnostics(const SceneSetup<2>& s, double A0) : model_(s.model), exact_(A0), rho0_(s.model->eos.rho0) {
     const auto& x = s.x;
     const Eigen::VectorXd& mass = model_->mass;
     xx0_ = (x.row(0).array().square().matrix() * mass)(0);
@@ -45,16 +45,16 @@ class DropDiagnostics final : public SceneDiagnostics {
 
   // Kinetic + internal: the drop has no body force, so this is what a barotropic SPH drop
   // conserves up to the artificial viscosity's dissipation.
-  [[nodiscard]] double mechanical_energy(const ConstStateView<kSceneDim>& y) const override {
+  [[nodiscard]] double mechanical_energy(const ConstStateView<2>& y) const override {
     return 0.5 * (y.v.colwise().squaredNorm() * model_->mass)(0);
   }
-  [[nodiscard]] double stored_energy(const ConstStateView<kSceneDim>& y) const override {
+  [[nodiscard]] double stored_energy(const ConstStateView<2>& y) const override {
     double e = 0.0;
     for (long i = 0; i < y.particles(); ++i) e += model_->mass[i] * model_->eos.internal_energy(y.rho[i]);
     return e;
   }
 
-  [[nodiscard]] EnergyScale energy_scale(const ConstStateView<kSceneDim>& y0) const override {
+  [[nodiscard]] EnergyScale energy_scale(const ConstStateView<2>& y0) const override {
     return {mechanical_energy(y0) + stored_energy(y0), "the initial total energy"};
   }
 
@@ -62,7 +62,7 @@ class DropDiagnostics final : public SceneDiagnostics {
     return {"a", "b", "ab", "a_exact", "b_exact", "a_extent", "b_extent", "kinetic_energy", "a_error", "ab_error"};
   }
 
-  std::vector<double> measure(double t, const ConstStateView<kSceneDim>& y) override {
+  std::vector<double> measure(double t, const ConstStateView<2>& y) override {
     const Eigen::VectorXd& mass = model_->mass;
     const double xx = (y.x.row(0).array().square().matrix() * mass)(0);
     const double yy = (y.x.row(1).array().square().matrix() * mass)(0);
@@ -114,7 +114,7 @@ class DropDiagnostics final : public SceneDiagnostics {
   }
 
  private:
-  std::shared_ptr<const SphModel<kSceneDim>> model_;
+  std::shared_ptr<const SphModel<2>> model_;
   EllipticalDropExact exact_;
   double rho0_;
   double xx0_ = 1, yy0_ = 1, xmax0_ = 1, ymax0_ = 1;
@@ -138,7 +138,7 @@ DiscLayout ring_layout(long target, double radius) {
   const long n = ring_count(rings, ds, radius);
 
   DiscLayout out;
-  out.x.resize(kSceneDim, n);
+  out.x.resize(2, n);
   out.area.resize(n);
   long i = 0;
   for (long k = 1; k <= rings; ++k) {
@@ -178,7 +178,7 @@ DiscLayout lattice_layout(long target, double radius) {
   }
   dx = best_dx;
   DiscLayout out;
-  out.x.resize(kSceneDim, best);
+  out.x.resize(2, best);
   out.area.setConstant(best, dx * dx);
   const long m = static_cast<long>(std::ceil(radius / dx)) + 1;
   long i = 0;
@@ -204,14 +204,14 @@ void EllipticalDrop::declare_parameters(ParameterSet& p) const {
   p.declare_real("h_factor", 1.3, 0.5, 4.0, "smoothing length h in units of the mean particle spacing");
 }
 
-SceneSetup EllipticalDrop::build(const ParameterSet& p) const {
+SceneSetup<2> EllipticalDrop::build(const ParameterSet& p) const {
   const long target = p.integer("particles");
   const DiscLayout layout = p.choice("layout") == "rings" ? ring_layout(target) : lattice_layout(target);
   const long n = layout.x.cols();
   const double A0 = p.real("v0");
 
-  SceneSetup s;
-  auto model = std::make_shared<SphModel<kSceneDim>>();
+  SceneSetup<2> s;
+  auto model = std::make_shared<SphModel<2>>();
   model->eos.B = p.real("B");
   model->eos.gamma = p.real("gamma");
   model->eos.rho0 = p.real("rho0");
@@ -221,7 +221,7 @@ SceneSetup EllipticalDrop::build(const ParameterSet& p) const {
   model->domain_hi.setConstant(10.0);
 
   s.x = layout.x;
-  s.v.resize(kSceneDim, n);
+  s.v.resize(2, n);
   s.v.row(0) = -A0 * s.x.row(0);
   s.v.row(1) = A0 * s.x.row(1);
   s.rho.resize(n);

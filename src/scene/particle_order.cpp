@@ -1,6 +1,7 @@
 #include "molsph/scene/particle_order.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -12,7 +13,7 @@
 namespace molsph {
 namespace {
 
-/// Spreads the low 32 bits of v over the even bits of the result (Morton interleave).
+/// Spreads the low 32 bits of v over the even bits of the result (2-D Morton interleave).
 std::uint64_t spread_bits(std::uint64_t v) {
   v &= 0xffffffffULL;
   v = (v | (v << 16)) & 0x0000ffff0000ffffULL;
@@ -21,6 +22,47 @@ std::uint64_t spread_bits(std::uint64_t v) {
   v = (v | (v << 2)) & 0x3333333333333333ULL;
   v = (v | (v << 1)) & 0x5555555555555555ULL;
   return v;
+}
+
+/// Spreads the low 21 bits of v over every third bit of the result (3-D Morton interleave).
+std::uint64_t spread_bits_3(std::uint64_t v) {
+  v &= 0x1fffffULL;
+  v = (v | (v << 32)) & 0x1f00000000ffffULL;
+  v = (v | (v << 16)) & 0x1f0000ff0000ffULL;
+  v = (v | (v << 8)) & 0x100f00f00f00f00fULL;
+  v = (v | (v << 4)) & 0x10c30c30c30c30c3ULL;
+  v = (v | (v << 2)) & 0x1249249249249249ULL;
+  return v;
+}
+
+/// Distance along the Hilbert curve filling a side^3 grid (side = 2^bits) of cell c, after
+/// Skilling (2004, "Programming the Hilbert curve", AIP Conf. Proc. 707, 381): the cell's axes
+/// are turned into the curve's "transposed" index by undoing the curve's rotations and
+/// reflections level by level and Gray-encoding, then the transposed bits are interleaved
+/// (most significant level first).
+std::uint64_t hilbert_index_3(int bits, std::array<std::uint64_t, 3> c) {
+  const std::uint64_t top = std::uint64_t{1} << (bits - 1);
+  for (std::uint64_t q = top; q > 1; q >>= 1) {
+    const std::uint64_t low = q - 1;
+    for (int i = 0; i < 3; ++i) {
+      if (c[i] & q) {
+        c[0] ^= low;  // reflect the low bits of the first axis
+      } else {
+        const std::uint64_t swap = (c[0] ^ c[i]) & low;  // exchange the low bits of axes 0 and i
+        c[0] ^= swap;
+        c[i] ^= swap;
+      }
+    }
+  }
+  for (int i = 1; i < 3; ++i) c[i] ^= c[i - 1];
+  std::uint64_t flip = 0;
+  for (std::uint64_t q = top; q > 1; q >>= 1)
+    if (c[2] & q) flip ^= q - 1;
+  for (auto& a : c) a ^= flip;
+  std::uint64_t d = 0;
+  for (int b = bits - 1; b >= 0; --b)
+    for (int i = 0; i < 3; ++i) d = (d << 1) | ((c[i] >> b) & 1U);
+  return d;
 }
 
 /// Distance along the Hilbert curve filling a side x side grid (side a power of two) of cell
@@ -58,35 +100,47 @@ void declare_particle_order(ParameterSet& p) {
                    "grid / a Morton / Hilbert curve for memory locality (outputs keep the scene's ids)");
 }
 
-std::vector<long> locality_permutation(const Vectors2& x, double cell, ParticleOrder order) {
+template <int Dim>
+std::vector<long> locality_permutation(const Points<Dim>& x, double cell, ParticleOrder order) {
   const long n = x.cols();
   std::vector<long> perm(static_cast<std::size_t>(n));
   std::iota(perm.begin(), perm.end(), 0L);
   if (order == ParticleOrder::input || n == 0) return perm;
   if (!(cell > 0.0) || !x.allFinite()) throw InputError("particle ordering needs a positive cell size and finite positions");
   const double side = order == ParticleOrder::cells ? 2.0 * cell : cell;
-  const double x0 = x.row(0).minCoeff(), y0 = x.row(1).minCoeff();
-  // Cell coordinates, capped so that a far-flung particle cannot overflow the 32-bit grid.
-  constexpr double kMaxCell = 4.0e9;
-  auto coord = [&](double v, double lo) {
-    return static_cast<std::uint64_t>(std::min(std::floor((v - lo) / side), kMaxCell));
+  const Eigen::Matrix<double, Dim, 1> lo = x.rowwise().minCoeff();
+  // Cell coordinates, capped so that a far-flung particle cannot overflow the grid of the
+  // 64-bit keys: 32 bits an axis in 2-D, 21 in 3-D.
+  constexpr double kMaxCell = Dim == 2 ? 4.0e9 : 2.0e6;
+  auto coord = [&](long i, int d) {
+    return static_cast<std::uint64_t>(std::min(std::floor((x(d, i) - lo[d]) / side), kMaxCell));
   };
-  std::uint64_t nx = 1, ny = 1;
-  for (long i = 0; i < n; ++i) {
-    nx = std::max(nx, coord(x(0, i), x0) + 1);
-    ny = std::max(ny, coord(x(1, i), y0) + 1);
-  }
-  std::uint64_t pow2 = 1;
-  while (pow2 < std::max(nx, ny)) pow2 *= 2;
+  std::array<std::uint64_t, Dim> cells;
+  cells.fill(1);
+  for (long i = 0; i < n; ++i)
+    for (int d = 0; d < Dim; ++d) cells[d] = std::max(cells[d], coord(i, d) + 1);
+  [[maybe_unused]] std::uint64_t pow2 = 1;  // the 2-D Hilbert grid's side; the 3-D curve has `bits` levels
+  [[maybe_unused]] int bits = 1;
+  while (pow2 < *std::max_element(cells.begin(), cells.end())) pow2 *= 2, ++bits;
   std::vector<std::uint64_t> key(static_cast<std::size_t>(n));
   for (long i = 0; i < n; ++i) {
-    const std::uint64_t cx = coord(x(0, i), x0), cy = coord(x(1, i), y0);
+    std::array<std::uint64_t, Dim> c;
+    for (int d = 0; d < Dim; ++d) c[d] = coord(i, d);
     auto& k = key[static_cast<std::size_t>(i)];
-    switch (order) {
-      case ParticleOrder::cells: k = cy * nx + cx; break;
-      case ParticleOrder::morton: k = spread_bits(cx) | (spread_bits(cy) << 1); break;
-      case ParticleOrder::hilbert: k = hilbert_index(pow2, cx, cy); break;
-      case ParticleOrder::input: break;
+    if constexpr (Dim == 2) {
+      switch (order) {
+        case ParticleOrder::cells: k = c[1] * cells[0] + c[0]; break;
+        case ParticleOrder::morton: k = spread_bits(c[0]) | (spread_bits(c[1]) << 1); break;
+        case ParticleOrder::hilbert: k = hilbert_index(pow2, c[0], c[1]); break;
+        case ParticleOrder::input: break;
+      }
+    } else {
+      switch (order) {
+        case ParticleOrder::cells: k = (c[2] * cells[1] + c[1]) * cells[0] + c[0]; break;
+        case ParticleOrder::morton: k = spread_bits_3(c[0]) | (spread_bits_3(c[1]) << 1) | (spread_bits_3(c[2]) << 2); break;
+        case ParticleOrder::hilbert: k = hilbert_index_3(bits, c); break;
+        case ParticleOrder::input: break;
+      }
     }
   }
   std::stable_sort(perm.begin(), perm.end(),
@@ -94,7 +148,8 @@ std::vector<long> locality_permutation(const Vectors2& x, double cell, ParticleO
   return perm;
 }
 
-void permute_particles(SceneSetup& s, const std::vector<long>& perm) {
+template <int Dim>
+void permute_particles(SceneSetup<Dim>& s, const std::vector<long>& perm) {
   const long n = s.x.cols();
   if (static_cast<long>(perm.size()) != n || s.v.cols() != n || s.rho.size() != n || s.model->mass.size() != n)
     throw InputError("particle permutation does not match the particle count");
@@ -103,7 +158,7 @@ void permute_particles(SceneSetup& s, const std::vector<long>& perm) {
     if (p < 0 || p >= n || seen[static_cast<std::size_t>(p)]) throw InputError("not a permutation of the particles");
     seen[static_cast<std::size_t>(p)] = 1;
   }
-  Vectors2 x(kSceneDim, n), v(kSceneDim, n);
+  Points<Dim> x(Dim, n), v(Dim, n);
   Eigen::VectorXd rho(n), mass(n);
   for (long k = 0; k < n; ++k) {
     const long p = perm[static_cast<std::size_t>(k)];
@@ -118,11 +173,19 @@ void permute_particles(SceneSetup& s, const std::vector<long>& perm) {
   s.model->mass = std::move(mass);
 }
 
-std::vector<long> order_particles(SceneSetup& s, const ParameterSet& p) {
+template <int Dim>
+std::vector<long> order_particles(SceneSetup<Dim>& s, const ParameterSet& p) {
   const ParticleOrder order = parse_particle_order(p.choice("particle_order"));
-  std::vector<long> perm = locality_permutation(s.x, s.model->h, order);
+  std::vector<long> perm = locality_permutation<Dim>(s.x, s.model->h, order);
   if (order != ParticleOrder::input) permute_particles(s, perm);
   return perm;
 }
+
+template std::vector<long> locality_permutation<2>(const Points<2>&, double, ParticleOrder);
+template std::vector<long> locality_permutation<3>(const Points<3>&, double, ParticleOrder);
+template void permute_particles<2>(SceneSetup<2>&, const std::vector<long>&);
+template void permute_particles<3>(SceneSetup<3>&, const std::vector<long>&);
+template std::vector<long> order_particles<2>(SceneSetup<2>&, const ParameterSet&);
+template std::vector<long> order_particles<3>(SceneSetup<3>&, const ParameterSet&);
 
 }  // namespace molsph

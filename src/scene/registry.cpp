@@ -1,3 +1,5 @@
+#include <utility>
+
 #include <fmt/format.h>
 
 #include "molsph/core/error.hpp"
@@ -7,8 +9,10 @@
 
 namespace molsph {
 
-const std::vector<std::unique_ptr<Scene>>& scenes() {
-  static const std::vector<std::unique_ptr<Scene>> list = [] {
+namespace {
+
+std::vector<std::unique_ptr<Scene>>& registry() {
+  static std::vector<std::unique_ptr<Scene>> list = [] {
     std::vector<std::unique_ptr<Scene>> l;
     l.push_back(std::make_unique<EllipticalDrop>());
     l.push_back(std::make_unique<DamBreakScene>(false));
@@ -16,6 +20,16 @@ const std::vector<std::unique_ptr<Scene>>& scenes() {
     return l;
   }();
   return list;
+}
+
+}  // namespace
+
+const std::vector<std::unique_ptr<Scene>>& scenes() { return registry(); }
+
+void register_scene(std::unique_ptr<Scene> scene) {
+  for (const auto& s : registry())
+    if (s->name() == scene->name()) throw InputError(fmt::format("a scene named '{}' exists already", s->name()));
+  registry().push_back(std::move(scene));
 }
 
 const Scene& find_scene(const std::string& name) {

@@ -10,8 +10,8 @@ namespace molsph {
 
 void require_known_choices(const SystemChoices& choices) {
   require_formulation(choices.formulation);
-  with_kernel<kSceneDim>(choices.kernel, [](auto*) { return 0; });
-  (void)make_neighbour_search<kSceneDim>(choices.neighbour_search);
+  with_kernel<2>(choices.kernel, [](auto*) { return 0; });
+  (void)make_neighbour_search<2>(choices.neighbour_search);
 }
 
 ParameterSet scene_parameters(const Scene& scene, const std::string& formulation,
@@ -24,27 +24,37 @@ ParameterSet scene_parameters(const Scene& scene, const std::string& formulation
   return p;
 }
 
-SceneSetup build_scene(const Scene& scene, const ParameterSet& parameters) {
-  SceneSetup s = scene.build(parameters);
+template <int Dim>
+SceneSetup<Dim> build_scene(const SceneOf<Dim>& scene, const ParameterSet& parameters) {
+  SceneSetup<Dim> s = scene.build(parameters);
   apply_formulation_parameters(parameters, *s.model);
   return s;
 }
 
-std::unique_ptr<SphSystem<kSceneDim>> make_system(SceneSetup& setup, const SystemChoices& choices) {
+template <int Dim>
+std::unique_ptr<SphSystem<Dim>> make_system(SceneSetup<Dim>& setup, const SystemChoices& choices) {
   const double support = 2.0 * setup.model->h;
-  auto system = std::make_unique<SphSystem<kSceneDim>>(
-      setup.model, make_formulation<kSceneDim>(choices.formulation, choices.kernel, *setup.model),
-      make_neighbour_search<kSceneDim>(choices.neighbour_search), support, choices.neighbour_skin * support);
+  auto system = std::make_unique<SphSystem<Dim>>(
+      setup.model, make_formulation<Dim>(choices.formulation, choices.kernel, *setup.model),
+      make_neighbour_search<Dim>(choices.neighbour_search), support, choices.neighbour_skin * support);
   for (auto& f : setup.forces) system->add_body_force(std::move(f));
   setup.forces.clear();
   return system;
 }
 
-void load_initial_state(const SceneSetup& setup, const StateLayout<kSceneDim>& layout, double* y) {
-  StateView<kSceneDim> s(layout, y);
+template <int Dim>
+void load_initial_state(const SceneSetup<Dim>& setup, const StateLayout<Dim>& layout, double* y) {
+  StateView<Dim> s(layout, y);
   s.v = setup.v;
   s.x = setup.x;
   s.rho = setup.rho;
 }
+
+template SceneSetup<2> build_scene<2>(const SceneOf<2>&, const ParameterSet&);
+template SceneSetup<3> build_scene<3>(const SceneOf<3>&, const ParameterSet&);
+template std::unique_ptr<SphSystem<2>> make_system<2>(SceneSetup<2>&, const SystemChoices&);
+template std::unique_ptr<SphSystem<3>> make_system<3>(SceneSetup<3>&, const SystemChoices&);
+template void load_initial_state<2>(const SceneSetup<2>&, const StateLayout<2>&, double*);
+template void load_initial_state<3>(const SceneSetup<3>&, const StateLayout<3>&, double*);
 
 }  // namespace molsph

@@ -50,12 +50,12 @@ void set_threads(int threads) {
 #endif
 }
 
-SceneSetup drop_setup(const std::string& formulation, ParameterSet& p) {
+SceneSetup<2> drop_setup(const std::string& formulation, ParameterSet& p) {
   EllipticalDrop scene;
   declare_formulation_parameters(formulation, p);
   scene.declare_parameters(p);
   p.set("particles", "2000");
-  SceneSetup s = scene.build(p);
+  SceneSetup<2> s = scene.build(p);
   apply_formulation_parameters(p, *s.model);
   return s;
 }
@@ -64,7 +64,7 @@ Outcome run(const std::string& formulation, const std::string& integrator, bool 
             bool dam_break = false) {
   set_threads(threads);
   ParameterSet p;
-  SceneSetup s;
+  SceneSetup<2> s;
   if (dam_break) {  // gravity, the Lennard-Jones walls and the containment check
     DamBreakScene scene(false);
     declare_formulation_parameters(formulation, p);
@@ -139,7 +139,7 @@ BOOST_AUTO_TEST_CASE(dam_break_one_and_two_threads_agree_bit_for_bit) {
 // scattered (shuffled) numbering with a far-away particle.
 BOOST_AUTO_TEST_CASE(cell_list_is_the_same_for_any_thread_count) {
   ParameterSet p;
-  const SceneSetup s = drop_setup("standard", p);
+  const SceneSetup<2> s = drop_setup("standard", p);
   Eigen::Matrix<double, 2, Eigen::Dynamic> x = s.x;
   Eigen::Matrix<double, 2, Eigen::Dynamic> scattered(2, x.cols());
   for (long i = 0; i < x.cols(); ++i) scattered.col(i) = x.col((i * 7919) % x.cols());
@@ -166,7 +166,7 @@ BOOST_AUTO_TEST_CASE(cell_list_is_the_same_for_any_thread_count) {
 // message at 1 and 2 threads.
 BOOST_AUTO_TEST_CASE(step_rule_and_state_checks_are_the_same_for_any_thread_count) {
   ParameterSet p;
-  SceneSetup s = drop_setup("standard", p);
+  SceneSetup<2> s = drop_setup("standard", p);
   const auto system = make_system(s, SystemChoices{"standard", "cubic-spline", "cell-list", 0.1});
   SphSystem<2>& sys = *system;
   std::vector<double> y(static_cast<std::size_t>(sys.size())), f(y.size());

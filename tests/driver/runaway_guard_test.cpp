@@ -25,43 +25,43 @@ namespace fs = std::filesystem;
 namespace {
 
 /// Energies set by the test, for the guard alone.
-class SetEnergies final : public SceneDiagnostics {
+class SetEnergies final : public SceneDiagnostics<2> {
  public:
   double mechanical = 1.0, stored = 0.0, scale = 1.0;
   mutable long stored_reads = 0;
-  [[nodiscard]] double mechanical_energy(const ConstStateView<kSceneDim>&) const override { return mechanical; }
-  [[nodiscard]] double stored_energy(const ConstStateView<kSceneDim>&) const override {
+  [[nodiscard]] double mechanical_energy(const ConstStateView<2>&) const override { return mechanical; }
+  [[nodiscard]] double stored_energy(const ConstStateView<2>&) const override {
     ++stored_reads;
     return stored;
   }
-  [[nodiscard]] EnergyScale energy_scale(const ConstStateView<kSceneDim>&) const override {
+  [[nodiscard]] EnergyScale energy_scale(const ConstStateView<2>&) const override {
     return {scale, "the test's scale"};
   }
   [[nodiscard]] std::vector<std::string> columns() const override { return {}; }
-  std::vector<double> measure(double, const ConstStateView<kSceneDim>&) override { return {}; }
+  std::vector<double> measure(double, const ConstStateView<2>&) override { return {}; }
   [[nodiscard]] std::vector<std::pair<std::string, double>> summary() const override { return {}; }
 };
 
 /// Three particles at rest but particle 1, the fastest.
 struct ThreeParticles {
-  StateLayout<kSceneDim> layout{3};
+  StateLayout<2> layout{3};
   std::vector<double> y = std::vector<double>(static_cast<std::size_t>(layout.size()), 1.0);
   ThreeParticles() {
-    StateView<kSceneDim> s(layout, y.data());
+    StateView<2> s(layout, y.data());
     s.v.setZero();
     s.v(0, 1) = 5.0;
   }
-  [[nodiscard]] ConstStateView<kSceneDim> view() const { return {layout, y.data()}; }
+  [[nodiscard]] ConstStateView<2> view() const { return {layout, y.data()}; }
 };
 
 /// Feeds the guard one accepted step of size dt ending at t.
-void step(RunawayGuard& g, const ThreeParticles& p, IntegratorStats& st, double dt, bool on_output = false) {
+void step(RunawayGuard<2>& g, const ThreeParticles& p, IntegratorStats& st, double dt, bool on_output = false) {
   ++st.steps;
   st.last_dt = dt;
   g.check(AcceptedStep{static_cast<double>(st.steps) * dt, p.y.data(), st, on_output}, p.view());
 }
 
-std::string unstable_message(RunawayGuard& g, const ThreeParticles& p, IntegratorStats& st, double dt) {
+std::string unstable_message(RunawayGuard<2>& g, const ThreeParticles& p, IntegratorStats& st, double dt) {
   try {
     step(g, p, st, dt);
   } catch (const UnstableError& e) {
@@ -108,7 +108,7 @@ BOOST_AUTO_TEST_CASE(energy_rise_above_the_limit_ends_the_run) {
   e.mechanical = 10.0;
   e.scale = 4.0;
   ThreeParticles p;
-  RunawayGuard g({true, 0.5, 1e-3}, e, p.view());
+  RunawayGuard<2> g({true, 0.5, 1e-3}, e, p.view());
   BOOST_TEST(g.initial_energy() == 10.0);
   IntegratorStats st;
   e.mechanical = 11.99;  // a rise of 1.99 = 0.4975 x the scale: allowed
@@ -126,7 +126,7 @@ BOOST_AUTO_TEST_CASE(energy_rise_above_the_limit_ends_the_run) {
 BOOST_AUTO_TEST_CASE(stored_energy_is_read_within_a_bounded_number_of_steps) {
   SetEnergies e;
   ThreeParticles p;
-  RunawayGuard g({true, 0.5, 0.0}, e, p.view());
+  RunawayGuard<2> g({true, 0.5, 0.0}, e, p.view());
   IntegratorStats st;
   e.stored = 0.6;  // a rise of 0.6 x the scale, unseen until the next read
   long steps = 0;
@@ -134,12 +134,12 @@ BOOST_AUTO_TEST_CASE(stored_energy_is_read_within_a_bounded_number_of_steps) {
     for (; steps < 100; ++steps) step(g, p, st, 1e-4);
   } catch (const UnstableError&) {
   }
-  BOOST_TEST(steps < RunawayGuard::kStoredEnergyEvery);
+  BOOST_TEST(steps < RunawayGuard<2>::kStoredEnergyEvery);
   // A stale stored energy that is gone when re-read does not end the run.
   SetEnergies e2;
-  RunawayGuard g2({true, 0.5, 0.0}, e2, p.view());
+  RunawayGuard<2> g2({true, 0.5, 0.0}, e2, p.view());
   IntegratorStats st2;
-  st2.steps = RunawayGuard::kStoredEnergyEvery - 1;
+  st2.steps = RunawayGuard<2>::kStoredEnergyEvery - 1;
   e2.stored = 0.3;
   BOOST_CHECK_NO_THROW(step(g2, p, st2, 1e-4));  // read on a multiple of the period: rise 0.3
   e2.stored = 0.0;                               // unseen until the next read
@@ -153,10 +153,10 @@ BOOST_AUTO_TEST_CASE(stored_energy_is_read_within_a_bounded_number_of_steps) {
 BOOST_AUTO_TEST_CASE(a_crawling_step_ends_the_run_after_the_warm_up) {
   SetEnergies e;
   ThreeParticles p;
-  RunawayGuard g({true, 0.5, 1e-3}, e, p.view());
+  RunawayGuard<2> g({true, 0.5, 1e-3}, e, p.view());
   IntegratorStats st;
   // Tiny first steps (an adaptive stepper's first estimate) are not judged: warm-up.
-  for (long k = 0; k < RunawayGuard::kWarmupSteps; ++k) BOOST_CHECK_NO_THROW(step(g, p, st, k < 3 ? 1e-12 : 1e-4));
+  for (long k = 0; k < RunawayGuard<2>::kWarmupSteps; ++k) BOOST_CHECK_NO_THROW(step(g, p, st, k < 3 ? 1e-12 : 1e-4));
   BOOST_CHECK_NO_THROW(step(g, p, st, 2e-7));   // 2e-3 of the median: allowed
   BOOST_CHECK_NO_THROW(step(g, p, st, 1e-15, true));  // shortened to an output time: not judged
   BOOST_TEST(g.smallest_step_ratio() > 1e-3);
@@ -168,8 +168,8 @@ BOOST_AUTO_TEST_CASE(a_crawling_step_ends_the_run_after_the_warm_up) {
 BOOST_AUTO_TEST_CASE(off_and_zero_disable_the_criteria) {
   SetEnergies e;
   ThreeParticles p;
-  RunawayGuard off({false, 0.5, 1e-3}, e, p.view());
-  RunawayGuard no_crawl({true, 0.5, 0.0}, e, p.view());
+  RunawayGuard<2> off({false, 0.5, 1e-3}, e, p.view());
+  RunawayGuard<2> no_crawl({true, 0.5, 0.0}, e, p.view());
   IntegratorStats a, b;
   for (int k = 0; k < 50; ++k) {
     step(off, p, a, 1e-4);
@@ -186,10 +186,10 @@ BOOST_AUTO_TEST_CASE(off_and_zero_disable_the_criteria) {
 BOOST_AUTO_TEST_CASE(running_state_restores_the_same_decisions) {
   SetEnergies e;
   ThreeParticles p;
-  RunawayGuard a({true, 0.5, 1e-3}, e, p.view());
+  RunawayGuard<2> a({true, 0.5, 1e-3}, e, p.view());
   IntegratorStats st;
   for (int k = 0; k < 40; ++k) step(a, p, st, 1e-4 * (1.0 + 0.01 * k));
-  RunawayGuard b({true, 0.5, 1e-3}, e, p.view());
+  RunawayGuard<2> b({true, 0.5, 1e-3}, e, p.view());
   b.restore_running_state(a.running_state(), "test");
   BOOST_TEST(b.running_state() == a.running_state());
   IntegratorStats sa = st, sb = st;

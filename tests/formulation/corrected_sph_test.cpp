@@ -75,7 +75,7 @@ System make_drop(const Variant& v, long particles, double skin, double velocity_
   scene.declare_parameters(p);
   p.set("particles", std::to_string(particles));
   for (const auto& a : v.settings) p.set_assignment(a);
-  SceneSetup setup = scene.build(p);
+  SceneSetup<2> setup = scene.build(p);
   apply_formulation_parameters(p, *setup.model);
   System s = make_system(v, setup.model, skin);
   StateView<2> y = s.state();
@@ -396,7 +396,7 @@ BOOST_DATA_TEST_CASE(only_the_default_forms_feel_the_free_surface, bdata::make(k
   p.set("v0", "0");
   p.set("initial_density", "uniform");
   for (const auto& a : variant.settings) p.set_assignment(a);
-  SceneSetup setup = scene.build(p);
+  SceneSetup<2> setup = scene.build(p);
   apply_formulation_parameters(p, *setup.model);
   System s = make_system(variant, setup.model, 0.1);
   s.state().x = setup.x;

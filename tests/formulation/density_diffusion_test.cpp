@@ -214,7 +214,7 @@ BOOST_DATA_TEST_CASE(hydrostatic_start_is_left_alone_in_the_interior, bdata::mak
   declare_formulation_parameters(name, p);
   scene.declare_parameters(p);
   for (const char* a : {"dx=0.1", "column_width=4", "density_diffusion=antuono2010"}) p.set_assignment(a);
-  const SceneSetup setup = scene.build(p);
+  const SceneSetup<2> setup = scene.build(p);
   SphModel<2> model = *setup.model;
   apply_formulation_parameters(p, model);
   BOOST_REQUIRE(model.density_diffusion == DensityDiffusion::antuono2010);

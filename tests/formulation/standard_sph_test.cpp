@@ -36,7 +36,7 @@ Drop make_drop(const std::string& kernel, long particles, double skin, unsigned 
   p.set("particles", std::to_string(particles));
   p.set("beta", "0.5");  // exercise every term of eq. 24
   p.set("alpha", "0.5");
-  SceneSetup s = scene.build(p);
+  SceneSetup<2> s = scene.build(p);
   apply_formulation_parameters(p, *s.model);
   Drop d;
   d.model = s.model;

@@ -200,7 +200,7 @@ BOOST_AUTO_TEST_CASE(a_particle_thrown_at_the_wall_is_turned_back) {
   ParameterSet p;
   declare_formulation_parameters("standard", p);
   scene.declare_parameters(p);
-  SceneSetup s = scene.build(p);
+  SceneSetup<2> s = scene.build(p);
   apply_formulation_parameters(p, *s.model);
   const DamBreakGeometry g = scene.geometry(p);
   const double v = 2.0 * std::sqrt(2.0 * kG * g.column_height), r0 = g.r0;

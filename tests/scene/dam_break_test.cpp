@@ -108,13 +108,13 @@ BOOST_AUTO_TEST_CASE(only_declared_forces_are_composed) {
   ParameterSet pd;
   declare_formulation_parameters("standard", pd);
   drop.declare_parameters(pd);
-  const SceneSetup d = drop.build(pd);
+  const SceneSetup<2> d = drop.build(pd);
   BOOST_TEST(d.forces.empty());
   BOOST_TEST(d.boundary.cols() == 0);
 
   for (bool slope : {false, true}) {
     const DamBreakScene scene(slope);
-    const SceneSetup s = scene.build(params_for(scene, {"dx=0.1"}));
+    const SceneSetup<2> s = scene.build(params_for(scene, {"dx=0.1"}));
     BOOST_REQUIRE(s.forces.size() == 2u);
     BOOST_TEST(std::string(s.forces[0]->name()) == "gravity");
     BOOST_TEST(std::string(s.forces[1]->name()) == "lennard-jones-wall");
@@ -143,7 +143,7 @@ BOOST_AUTO_TEST_CASE(layout_of_column_and_walls) {
   for (bool slope : {false, true}) {
     const DamBreakScene scene(slope);
     const ParameterSet p = params_for(scene, {});
-    const SceneSetup s = scene.build(p);
+    const SceneSetup<2> s = scene.build(p);
     const DamBreakGeometry g = scene.geometry(p);
     BOOST_TEST(s.x.cols() == 50 * 100);
     BOOST_TEST(s.x.row(0).minCoeff() == 0.5 * g.dx, boost::test_tools::tolerance(1e-12));
@@ -179,7 +179,7 @@ BOOST_AUTO_TEST_CASE(layout_of_column_and_walls) {
 BOOST_AUTO_TEST_CASE(hydrostatic_initial_density) {
   const DamBreakScene scene(false);
   const ParameterSet p = params_for(scene, {});
-  const SceneSetup s = scene.build(p);
+  const SceneSetup<2> s = scene.build(p);
   const double g = 9.81, dx = 0.02;
   const TaitEos& eos = s.model->eos;
   const long rows = 100;
@@ -263,7 +263,7 @@ BOOST_AUTO_TEST_CASE(a_particle_outside_the_tank_stops_the_run) {
   const DamBreakScene scene(true);
   for (const bool stop : {true, false}) {
     ParameterSet p = params_for(scene, {"dx=0.1", stop ? "wall_failure=stop" : "wall_failure=count"});
-    SceneSetup s = scene.build(p);
+    SceneSetup<2> s = scene.build(p);
     BOOST_TEST((s.model->containment != nullptr) == stop);
     const auto system = make_system(s, SystemChoices{"standard", "cubic-spline", "cell-list", 0.1});
     SphSystem<2>& sys = *system;

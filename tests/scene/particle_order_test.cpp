@@ -40,24 +40,24 @@ bool is_permutation_of_n(const std::vector<long>& p) {
   return true;
 }
 
-SceneSetup drop_setup(const std::string& formulation, long particles) {
+SceneSetup<2> drop_setup(const std::string& formulation, long particles) {
   EllipticalDrop scene;
   ParameterSet p;
   declare_formulation_parameters(formulation, p);
   scene.declare_parameters(p);
   p.set("particles", std::to_string(particles));
-  SceneSetup s = scene.build(p);
+  SceneSetup<2> s = scene.build(p);
   apply_formulation_parameters(p, *s.model);
   return s;
 }
 
-SceneSetup dam_setup(const std::string& formulation) {
+SceneSetup<2> dam_setup(const std::string& formulation) {
   DamBreakScene scene(false);
   ParameterSet p;
   declare_formulation_parameters(formulation, p);
   scene.declare_parameters(p);
   p.set("dx", "0.05");  // 20 x 40 particles
-  SceneSetup s = scene.build(p);
+  SceneSetup<2> s = scene.build(p);
   apply_formulation_parameters(p, *s.model);
   // The column starts at rest; a smooth velocity field (about 1 m/s) exercises the viscosity,
   // XSPH and continuity terms too.
@@ -67,7 +67,7 @@ SceneSetup dam_setup(const std::string& formulation) {
 }
 
 /// dy/dt of the scene's initial state (fresh search, the scene's body forces).
-std::vector<double> rhs_of(SceneSetup& s, const std::string& formulation) {
+std::vector<double> rhs_of(SceneSetup<2>& s, const std::string& formulation) {
   const auto system = make_system(s, SystemChoices{formulation, "cubic-spline", "cell-list", 0.0});
   SphSystem<2>& sys = *system;
   std::vector<double> y(static_cast<std::size_t>(sys.size())), f(y.size());
@@ -95,7 +95,7 @@ fs::path fresh_dir(const std::string& name) {
 BOOST_AUTO_TEST_SUITE(particle_order)
 
 BOOST_AUTO_TEST_CASE(orders_are_deterministic_permutations) {
-  const SceneSetup s = drop_setup("standard", 3000);
+  const SceneSetup<2> s = drop_setup("standard", 3000);
   const std::vector<long> input = locality_permutation(s.x, s.model->h, ParticleOrder::input);
   BOOST_TEST(is_permutation_of_n(input));
   BOOST_TEST(std::is_sorted(input.begin(), input.end()));
@@ -141,6 +141,33 @@ BOOST_AUTO_TEST_CASE(curves_visit_cells_as_defined) {
   }
 }
 
+// The same definitions in 3-D, on one point per cell of an 8 x 8 x 8 grid given in reverse
+// order: Hilbert steps to a face-adjacent cell at every step and starts in a corner, Morton
+// visits the first 2 x 2 x 2 block in Z order (x fastest, then y, then z), and the cell order
+// is x fastest, then y, then z.
+BOOST_AUTO_TEST_CASE(curves_visit_cells_as_defined_in_3d) {
+  const long side = 8, n = side * side * side;
+  Points<3> x(3, n), xs(3, n);
+  for (long k = 0; k < n; ++k)
+    x.col(k) << 0.5 + static_cast<double>(k % side), 0.5 + static_cast<double>((k / side) % side),
+        0.5 + static_cast<double>(k / (side * side));
+  for (long k = 0; k < n; ++k) xs.col(k) = x.col(n - 1 - k);
+
+  const auto h = locality_permutation<3>(xs, 1.0, ParticleOrder::hilbert);
+  BOOST_TEST(is_permutation_of_n(h));
+  for (std::size_t k = 1; k < h.size(); ++k) {
+    const double step = (xs.col(h[k]) - xs.col(h[k - 1])).cwiseAbs().sum();
+    BOOST_TEST_REQUIRE(step == 1.0);
+  }
+  BOOST_TEST((xs.col(h[0]) - Eigen::Vector3d::Constant(0.5)).norm() == 0.0);
+  const auto m = locality_permutation<3>(xs, 1.0, ParticleOrder::morton);
+  BOOST_TEST(is_permutation_of_n(m));
+  for (int k = 0; k < 8; ++k)
+    for (int d = 0; d < 3; ++d) BOOST_TEST(xs(d, m[static_cast<std::size_t>(k)]) == 0.5 + ((k >> d) & 1));
+  const auto c = locality_permutation<3>(xs, 0.5, ParticleOrder::cells);
+  for (long k = 0; k < n; ++k) BOOST_TEST_REQUIRE((xs.col(c[static_cast<std::size_t>(k)]) - x.col(k)).norm() == 0.0);
+}
+
 // The right-hand side of the renumbered system is the permuted right-hand side, for every
 // formulation, on the drop and on the dam break (gravity and the wall force included). Only
 // the order of the neighbour sums changes, so the agreement is to round-off, not bitwise: each
@@ -152,8 +179,8 @@ BOOST_AUTO_TEST_CASE(rhs_permutes) {
   for (const auto& entry : formulations()) {
     const std::string& form = entry.name;
     for (int scene = 0; scene < 2; ++scene) {
-      SceneSetup a = scene == 0 ? drop_setup(form, 2000) : dam_setup(form);
-      SceneSetup b = scene == 0 ? drop_setup(form, 2000) : dam_setup(form);
+      SceneSetup<2> a = scene == 0 ? drop_setup(form, 2000) : dam_setup(form);
+      SceneSetup<2> b = scene == 0 ? drop_setup(form, 2000) : dam_setup(form);
       const long n = a.x.cols();
       const std::vector<long> perm = locality_permutation(b.x, b.model->h, ParticleOrder::hilbert);
       permute_particles(b, perm);
@@ -187,7 +214,7 @@ BOOST_AUTO_TEST_CASE(rhs_permutes) {
 // a lost or misplaced particle would shift a by about 1e-4 or more.
 BOOST_AUTO_TEST_CASE(drop_semi_axes_agree_after_a_run) {
   auto semi_axes = [](bool reorder) {
-    SceneSetup s = drop_setup("standard", 2000);
+    SceneSetup<2> s = drop_setup("standard", 2000);
     if (reorder) permute_particles(s, locality_permutation(s.x, s.model->h, ParticleOrder::hilbert));
     const auto system = make_system(s, SystemChoices{"standard", "cubic-spline", "cell-list", 0.1});
     SphSystem<2>& sys = *system;

@@ -42,6 +42,8 @@ struct RunawayLimits {
 void declare_runaway_parameters(ParameterSet& p);
 RunawayLimits runaway_limits(const ParameterSet& p);
 
+/// Instantiated for 2-D and 3-D (src/driver/runaway_guard.cpp).
+template <int Dim>
 class RunawayGuard {
  public:
   static constexpr long kWarmupSteps = 20;
@@ -52,11 +54,11 @@ class RunawayGuard {
 
   /// `diagnostics` measures the energy; `y0` is the initial state (t = 0, also for a resumed run:
   /// E(0) and the scale come from the scene's initial state, so a resume needs no record of them).
-  RunawayGuard(RunawayLimits limits, const SceneDiagnostics& diagnostics, const ConstStateView<kSceneDim>& y0);
+  RunawayGuard(RunawayLimits limits, const SceneDiagnostics<Dim>& diagnostics, const ConstStateView<Dim>& y0);
 
   /// After an accepted step; throws UnstableError (particle: the fastest one) when a criterion
   /// is met. Costs one O(N) energy sum and a scan of the step histogram.
-  void check(const AcceptedStep& step, const ConstStateView<kSceneDim>& y);
+  void check(const AcceptedStep& step, const ConstStateView<Dim>& y);
 
   [[nodiscard]] const RunawayLimits& limits() const { return limits_; }
   [[nodiscard]] double initial_energy() const { return e0_; }
@@ -72,10 +74,10 @@ class RunawayGuard {
   void restore_running_state(const std::vector<double>& state, const std::string& source);
 
  private:
-  [[noreturn]] void fail(const std::string& what, const ConstStateView<kSceneDim>& y) const;
+  [[noreturn]] void fail(const std::string& what, const ConstStateView<Dim>& y) const;
 
   RunawayLimits limits_;
-  const SceneDiagnostics* diagnostics_;
+  const SceneDiagnostics<Dim>* diagnostics_;
   double e0_ = 0.0;
   EnergyScale scale_;
   double max_rise_, min_ratio_;

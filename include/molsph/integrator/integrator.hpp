@@ -44,7 +44,7 @@ struct IntegratorStats {
 };
 
 /// What an integrator carries from one step to the next, as a checkpoint keeps it
-/// (io/checkpoint.hpp): the statistics so far and the method's carried vectors (the paper's
+/// (driver/checkpoint.hpp): the statistics so far and the method's carried vectors (the paper's
 /// scheme keeps a_{n-1/2}, Verlet its last derivative, the SUNDIALS tables at a CFL step the
 /// derivative their step rule reads). Taken between two steps, never inside one.
 struct IntegratorState {

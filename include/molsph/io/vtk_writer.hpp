@@ -6,7 +6,7 @@
 //
 // Each .vtp holds the fluid particles (ids 0 .. n-1) followed by the fixed boundary particles,
 // one vertex cell each, with point data
-//   velocity  Float64 x 3   (z = 0 in 2-D; 0 for boundary particles, which do not move)
+//   velocity  Float64 x 3   (points and velocities: z = 0 in 2-D; 0 for boundary particles, which do not move)
 //   density   Float64       (rho; rho0 for boundary particles, which carry no density)
 //   pressure  Float64       (the EOS pressure; 0 for boundary particles)
 //   kind      UInt8         0 = fluid, 1 = boundary
@@ -28,10 +28,11 @@
 
 namespace molsph {
 
-/// The text of one .vtp file for the given fluid state and boundary particles (2-D). `ids`
-/// (null: 0 .. n-1) gives each fluid particle's id, see scene/particle_order.hpp.
-std::string vtp_text(double t, const ConstStateView<2>& y, const SphModel<2>& model,
-                     const Eigen::Matrix<double, 2, Eigen::Dynamic>& boundary, const std::vector<long>* ids = nullptr);
+/// The text of one .vtp file for the given fluid state and boundary particles (2-D or 3-D).
+/// `ids` (null: 0 .. n-1) gives each fluid particle's id, see scene/particle_order.hpp.
+template <int Dim>
+std::string vtp_text(double t, const ConstStateView<Dim>& y, const SphModel<Dim>& model,
+                     const Eigen::Matrix<double, Dim, Eigen::Dynamic>& boundary, const std::vector<long>* ids = nullptr);
 
 /// Base64 (RFC 4648, with padding) of a byte string; exposed for the tests.
 std::string base64_encode(const unsigned char* data, std::size_t size);
@@ -46,8 +47,9 @@ class VtkWriter {
             std::vector<std::pair<double, std::string>> resumed = {});
 
   /// Writes the next .vtp and rewrites the .pvd collection.
-  void write(double t, const ConstStateView<2>& y, const SphModel<2>& model,
-             const Eigen::Matrix<double, 2, Eigen::Dynamic>& boundary, const std::vector<long>* ids = nullptr);
+  template <int Dim>
+  void write(double t, const ConstStateView<Dim>& y, const SphModel<Dim>& model,
+             const Eigen::Matrix<double, Dim, Eigen::Dynamic>& boundary, const std::vector<long>* ids = nullptr);
 
   [[nodiscard]] bool enabled() const { return enabled_; }
   /// (time, path relative to the folder) of every file written, for a checkpoint.

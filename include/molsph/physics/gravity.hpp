@@ -16,10 +16,11 @@ class Gravity final : public BodyForce<Dim> {
   using Vector = Eigen::Matrix<double, Dim, 1>;
 
   explicit Gravity(const Vector& g) : g_(g) {}
-  /// Gravity of magnitude g along -y, the vertical of the paper's 2-D examples.
+  /// Gravity of magnitude g along the last axis, downwards: -y in 2-D (the paper's examples),
+  /// -z in 3-D.
   static Gravity downward(double g) {
     Vector v = Vector::Zero();
-    v[1] = -g;
+    v[Dim - 1] = -g;
     return Gravity(v);
   }
 

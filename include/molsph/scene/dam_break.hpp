@@ -80,10 +80,10 @@ TankPlace tank_place(const DamBreakGeometry& g, double x, double y);
 /// The tank as the region the walls hold the fluid in (physics/containment.hpp): a particle that
 /// penetrated a wall or escaped over it ends the run as unstable (the scene's default,
 /// `wall_failure = stop`; `count` only counts them in series.csv, for studies of the failure).
-class TankContainment final : public Containment<kSceneDim> {
+class TankContainment final : public Containment<2> {
  public:
   explicit TankContainment(const DamBreakGeometry& g) : g_(g) {}
-  [[nodiscard]] std::string violation(const Eigen::Matrix<double, kSceneDim, 1>& x) const override;
+  [[nodiscard]] std::string violation(const Eigen::Matrix<double, 2, 1>& x) const override;
 
  private:
   DamBreakGeometry g_;
@@ -95,19 +95,19 @@ class TankContainment final : public Containment<kSceneDim> {
 ///   column_height = largest y_i + dx/2 over fluid touching the back wall (x_i < dx);
 ///   eta = column_height / H; energies (J per metre of depth); penetrated, escaped counts;
 ///   with a slope also runup = largest y_i over fluid touching the slope.
-class DamBreakDiagnostics final : public SceneDiagnostics {
+class DamBreakDiagnostics final : public SceneDiagnostics<2> {
  public:
   DamBreakDiagnostics(const DamBreakGeometry& geometry, double gravity,
-                      std::shared_ptr<const SphModel<kSceneDim>> model, Vectors2 boundary, LennardJonesLaw law);
+                      std::shared_ptr<const SphModel<2>> model, Vectors2 boundary, LennardJonesLaw law);
 
   /// Kinetic + potential energy, and internal + wall energy: together what series.csv's energy
   /// columns add up to.
-  [[nodiscard]] double mechanical_energy(const ConstStateView<kSceneDim>& y) const override;
-  [[nodiscard]] double stored_energy(const ConstStateView<kSceneDim>& y) const override;
+  [[nodiscard]] double mechanical_energy(const ConstStateView<2>& y) const override;
+  [[nodiscard]] double stored_energy(const ConstStateView<2>& y) const override;
   /// The initial potential energy sum m g y (y = 0 on the floor): what the column can release.
-  [[nodiscard]] EnergyScale energy_scale(const ConstStateView<kSceneDim>& y0) const override;
+  [[nodiscard]] EnergyScale energy_scale(const ConstStateView<2>& y0) const override;
   [[nodiscard]] std::vector<std::string> columns() const override;
-  std::vector<double> measure(double t, const ConstStateView<kSceneDim>& y) override;
+  std::vector<double> measure(double t, const ConstStateView<2>& y) override;
   [[nodiscard]] std::vector<std::pair<std::string, double>> summary() const override;
   /// [max_penetrated, max_escaped, max_runup, T_front_at_far_wall, last measures...]
   [[nodiscard]] std::vector<double> running_state() const override;
@@ -116,15 +116,15 @@ class DamBreakDiagnostics final : public SceneDiagnostics {
  private:
   DamBreakGeometry g_;
   double gravity_;
-  std::shared_ptr<const SphModel<kSceneDim>> model_;
-  LennardJonesWall<kSceneDim> wall_;  // its own copy of the wall, for the wall energy only
+  std::shared_ptr<const SphModel<2>> model_;
+  LennardJonesWall<2> wall_;  // its own copy of the wall, for the wall energy only
   long boundary_count_;
   std::vector<double> last_;
   double max_penetrated_ = 0.0, max_escaped_ = 0.0, max_runup_ = 0.0, t_far_wall_ = -1.0;
 };
 
 /// Shared implementation of the two scenes.
-class DamBreakScene : public Scene {
+class DamBreakScene : public SceneOf<2> {
  public:
   explicit DamBreakScene(bool slope) : slope_(slope) {}
   [[nodiscard]] std::string name() const override { return slope_ ? "dam-break-slope" : "dam-break"; }
@@ -133,7 +133,7 @@ class DamBreakScene : public Scene {
   /// wall at T ~ 3.4 and the surge has run up and back), 10 with the slope.
   [[nodiscard]] double default_t_end() const override;
   void declare_parameters(ParameterSet& p) const override;
-  [[nodiscard]] SceneSetup build(const ParameterSet& p) const override;
+  [[nodiscard]] SceneSetup<2> build(const ParameterSet& p) const override;
   /// The geometry the parameters describe (validated).
   [[nodiscard]] DamBreakGeometry geometry(const ParameterSet& p) const;
 

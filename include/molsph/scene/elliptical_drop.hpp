@@ -7,7 +7,7 @@
 
 namespace molsph {
 
-class EllipticalDrop final : public Scene {
+class EllipticalDrop final : public SceneOf<2> {
  public:
   [[nodiscard]] std::string name() const override { return "elliptical-drop"; }
   [[nodiscard]] std::string description() const override {
@@ -15,7 +15,7 @@ class EllipticalDrop final : public Scene {
   }
   [[nodiscard]] double default_t_end() const override { return 0.008; }
   void declare_parameters(ParameterSet& p) const override;
-  [[nodiscard]] SceneSetup build(const ParameterSet& p) const override;
+  [[nodiscard]] SceneSetup<2> build(const ParameterSet& p) const override;
 };
 
 /// Particle layouts of the unit disc, shared with the tests. Each particle owns an exact share

@@ -37,15 +37,20 @@ void declare_particle_order(ParameterSet& p);
 /// The permutation that orders the points x along `order`, on a grid of cells of side `cell`
 /// (`hilbert`, `morton`) or 2 `cell` (`cells`): slot k of the new numbering holds old point
 /// perm[k]. Ties (points in one cell) keep their input order, so the result is deterministic.
-std::vector<long> locality_permutation(const Vectors2& x, double cell, ParticleOrder order);
+/// In 2-D and 3-D (Morton and Hilbert keys of 64 bits: 32 bits of cell coordinate an axis in
+/// 2-D, 21 in 3-D).
+template <int Dim>
+std::vector<long> locality_permutation(const Points<Dim>& x, double cell, ParticleOrder order);
 
 /// Renumbers the fluid particles of `s`: new particle k is old particle perm[k] (x, v, rho and
 /// the model's masses together; the model is shared with the diagnostics, which therefore see
 /// the new order). perm must be a permutation of 0 .. n-1.
-void permute_particles(SceneSetup& s, const std::vector<long>& perm);
+template <int Dim>
+void permute_particles(SceneSetup<Dim>& s, const std::vector<long>& perm);
 
 /// Applies the order named by the key `particle_order` of `p` to `s`, on cells of side h, and
 /// returns the ids: ids[k] = index in the scene's numbering of particle k (identity for `input`).
-std::vector<long> order_particles(SceneSetup& s, const ParameterSet& p);
+template <int Dim>
+std::vector<long> order_particles(SceneSetup<Dim>& s, const ParameterSet& p);
 
 }  // namespace molsph

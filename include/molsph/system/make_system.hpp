@@ -8,7 +8,7 @@
 //   make_system(setup, choices)                         formulation + neighbour search + body forces
 //   load_initial_state(setup, layout, y)                the scene's state into the state vector
 //
-// The steps are separate because the benchmark renumbers particles its own way (a random
+// Each is instantiated for 2-D and 3-D (src/system/make_system.cpp). The steps are separate because the benchmark renumbers particles its own way (a random
 // shuffle as the worst case) between building and composing.
 #pragma once
 
@@ -41,14 +41,17 @@ ParameterSet scene_parameters(const Scene& scene, const std::string& formulation
                               const std::vector<std::string>& assignments = {});
 
 /// The scene built from resolved parameters, with the formulation's constants in its model.
-SceneSetup build_scene(const Scene& scene, const ParameterSet& parameters);
+template <int Dim>
+SceneSetup<Dim> build_scene(const SceneOf<Dim>& scene, const ParameterSet& parameters);
 
 /// The system of `setup`: the chosen formulation and kernel, the neighbour search with its
 /// Verlet skin, and the scene's body forces (moved out of `setup`). Throws InputError for an
 /// unknown kernel or search.
-std::unique_ptr<SphSystem<kSceneDim>> make_system(SceneSetup& setup, const SystemChoices& choices);
+template <int Dim>
+std::unique_ptr<SphSystem<Dim>> make_system(SceneSetup<Dim>& setup, const SystemChoices& choices);
 
 /// Copies the scene's initial velocity, position and density into the state array y.
-void load_initial_state(const SceneSetup& setup, const StateLayout<kSceneDim>& layout, double* y);
+template <int Dim>
+void load_initial_state(const SceneSetup<Dim>& setup, const StateLayout<Dim>& layout, double* y);
 
 }  // namespace molsph
