@@ -18,9 +18,9 @@
 #include "molsph/formulation/registry.hpp"
 #include "molsph/neighbour/registry.hpp"
 #include "molsph/physics/gravity.hpp"
-#include "molsph/physics/lennard_jones_wall.hpp"
 #include "molsph/scene/dam_break.hpp"
 #include "molsph/scene/elliptical_drop.hpp"
+#include "molsph/wall/lennard_jones_wall.hpp"
 #include "../support/scene_system.hpp"
 #include "../support/run_outputs.hpp"
 

@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "molsph/physics/lennard_jones_wall.hpp"
 #include "molsph/physics/sph_model.hpp"
 #include "molsph/scene/scene.hpp"
+#include "molsph/wall/lennard_jones_wall.hpp"
 
 namespace molsph {
 
@@ -67,7 +67,7 @@ struct DamBreakGeometry {
 /// exceeds the hydrostatic load of a particle at the bottom of the column, ~ g H / dx, by three
 /// orders of magnitude, and the load of a water-hammer pressure rho0 c0 sqrt(2 g H) by two. At
 /// s = r0 the same force would be only ~60 g H / r0 (estimate from the two nearest particles),
-/// within reach of an impact's pressure peak. tests/physics/lennard_jones_wall_test.cpp computes
+/// within reach of an impact's pressure peak. tests/wall/lennard_jones_wall_test.cpp computes
 /// the barrier and the force from this layout, and throws particles at the walls.
 Vectors2 boundary_particles(const DamBreakGeometry& g);
 

@@ -15,8 +15,8 @@
 #include "molsph/integrator/registry.hpp"
 #include "molsph/neighbour/registry.hpp"
 #include "molsph/physics/gravity.hpp"
-#include "molsph/physics/lennard_jones_wall.hpp"
 #include "molsph/scene/dam_break.hpp"
+#include "molsph/wall/lennard_jones_wall.hpp"
 
 using namespace molsph;
 

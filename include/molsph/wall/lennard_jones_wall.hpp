@@ -1,6 +1,7 @@
-// The boundary particles' wall force of the paper's eq. (40) (sec. 7.2): boundary particles fixed
-// in space - they are not part of the integrated state - push every fluid particle closer than
-// r0 away with the central Lennard-Jones-type force per unit mass
+// Lennard-Jones walls, the wall model of the paper's eq. (40) (sec. 7.2; wall_model.hpp says
+// what a wall model provides): boundary particles fixed in space - they are not part of the
+// integrated state - push every fluid particle closer than r0 away with the central
+// Lennard-Jones-type force per unit mass
 //
 //   f(r) = D [ (r0/r)^p1 - (r0/r)^p2 ] r / r^2   for r <= r0,   0 otherwise,   p1 = 4, p2 = 2,
 //
@@ -28,6 +29,7 @@
 #include "molsph/core/error.hpp"
 #include "molsph/neighbour/static_point_grid.hpp"
 #include "molsph/physics/body_force.hpp"
+#include "molsph/wall/wall_model.hpp"
 
 namespace molsph {
 
@@ -51,9 +53,9 @@ struct LennardJonesLaw {
 };
 
 template <int Dim>
-class LennardJonesWall final : public BodyForce<Dim> {
+class LennardJonesWall final : public BodyForce<Dim>, public WallModel<Dim> {
  public:
-  using Points = Eigen::Matrix<double, Dim, Eigen::Dynamic>;
+  using Points = typename WallModel<Dim>::Points;
 
   LennardJonesWall(Points boundary, LennardJonesLaw law) : law_(law), grid_(std::move(boundary), law.r0) {
     if (!(law.D > 0.0)) throw InputError(fmt::format("lj_D must be positive, got {}", law.D));
@@ -62,7 +64,7 @@ class LennardJonesWall final : public BodyForce<Dim> {
 
   [[nodiscard]] const char* name() const override { return "lennard-jones-wall"; }
   [[nodiscard]] const LennardJonesLaw& law() const { return law_; }
-  [[nodiscard]] const Points& boundary() const { return grid_.points(); }
+  [[nodiscard]] const Points& boundary() const override { return grid_.points(); }
   [[nodiscard]] const StaticPointGrid<Dim>& grid() const { return grid_; }
 
   void add(double t, const ConstStateView<Dim>& y,
@@ -87,7 +89,7 @@ class LennardJonesWall final : public BodyForce<Dim> {
   }
 
   /// Wall potential energy sum_i m_i sum_k U(|x_i - b_k|), J (per metre of depth in 2-D).
-  [[nodiscard]] double potential_energy(const ConstStateView<Dim>& y, const Eigen::VectorXd& mass) const {
+  [[nodiscard]] double potential_energy(const ConstStateView<Dim>& y, const Eigen::VectorXd& mass) const override {
     double e = 0.0;
     for (long i = 0; i < y.particles(); ++i) {
       double u = 0.0;
