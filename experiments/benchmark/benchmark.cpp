@@ -166,34 +166,39 @@ void reorder(SceneSetup& s, const std::string& order) {
   permute_particles(s, perm);
 }
 
+/// A scene's set-up with the parameters it was built from (the formulation reads its own).
+struct BenchSetup : SceneSetup {
+  ParameterSet params;
+};
+
 /// The scene at about `particles` fluid particles: the drop's ring layout, or the dam break's
 /// 1 m x 2 m column at dx = 1 / round(sqrt(N / 2)) (2 m^2 fluid particles for m columns).
-SceneSetup make_setup(const std::string& scene_name, long particles, const std::string& formulation,
+BenchSetup make_setup(const std::string& scene_name, long particles, const std::string& formulation,
                       const std::string& order) {
-  ParameterSet p;
+  BenchSetup s;
+  ParameterSet& p = s.params;
   declare_formulation_parameters(formulation, p);
-  SceneSetup s;
   if (scene_name == "drop") {
     EllipticalDrop scene;
     scene.declare_parameters(p);
     p.set("particles", std::to_string(particles));
-    s = scene.build(p);
+    static_cast<SceneSetup&>(s) = scene.build(p);
   } else {
     DamBreakScene scene(false);
     scene.declare_parameters(p);
     const long m = std::max(2L, std::lround(std::sqrt(0.5 * static_cast<double>(particles))));
     p.set("dx", fmt::format("{:.17g}", 1.0 / static_cast<double>(m)));
-    s = scene.build(p);
+    static_cast<SceneSetup&>(s) = scene.build(p);
   }
-  apply_formulation_parameters(p, *s.model);
   reorder(s, order);
   return s;
 }
 
-std::unique_ptr<SphSystem<2>> make_system(SceneSetup& s, const std::string& formulation, const std::string& search,
+std::unique_ptr<SphSystem<2>> make_system(BenchSetup& s, const std::string& formulation, const std::string& search,
                                           double skin_fraction) {
   const double support = 2.0 * s.model->h;
-  auto sys = std::make_unique<SphSystem<2>>(s.model, make_formulation<2>(formulation, "cubic-spline", *s.model),
+  auto sys = std::make_unique<SphSystem<2>>(s.model,
+                                            make_formulation<2>(formulation, "cubic-spline", *s.model, s.params),
                                             make_neighbour_search<2>(search), support, skin_fraction * support);
   for (auto& f : s.forces) sys->add_body_force(std::move(f));
   s.forces.clear();
@@ -213,7 +218,7 @@ struct RhsCost {
   Timing search, loops, rhs;
 };
 
-RhsCost measure_rhs(SceneSetup& s, const std::string& formulation, const std::string& search, double seconds,
+RhsCost measure_rhs(BenchSetup& s, const std::string& formulation, const std::string& search, double seconds,
                     bool parts = true) {
   auto sys = make_system(s, formulation, search, 0.0);
   std::vector<double> y(static_cast<std::size_t>(sys->size())), f(y.size());
@@ -246,7 +251,7 @@ struct RunCost {
 
 struct StopRun {};
 
-RunCost measure_run(SceneSetup& s, const std::string& formulation, const std::string& search, long steps,
+RunCost measure_run(BenchSetup& s, const std::string& formulation, const std::string& search, long steps,
                     bool count_pairs = true) {
   auto sys = make_system(s, formulation, search, 0.1);
   SundialsContext ctx;
@@ -320,7 +325,7 @@ double loglog_slope(const std::vector<double>& x, const std::vector<double>& y) 
 }
 
 int memory_probe(const std::string& scene, const std::string& formulation, long n) {
-  SceneSetup s = make_setup(scene, n, formulation, "input");
+  BenchSetup s = make_setup(scene, n, formulation, "input");
   if (std::getenv("MOLSPH_BENCH_MEMORY_DETAIL") != nullptr) fmt::print(stderr, "after set-up VmHWM {} kB\n", vm_hwm_kb());
   const RunCost r = measure_run(s, formulation, "cell-list", 3, false);
   fmt::print("{} {}\n", vm_hwm_kb(), r.particles);
@@ -412,9 +417,9 @@ int main(int argc, char** argv) {
     for (const auto& scene : scenes)
       for (const auto& form : forms)
         for (const auto& search : searches) {
-          SceneSetup s1 = make_setup(scene, rhs_size, form, "input");
+          BenchSetup s1 = make_setup(scene, rhs_size, form, "input");
           const RhsCost c = measure_rhs(s1, form, search, seconds);
-          SceneSetup s2 = make_setup(scene, rhs_size, form, "input");
+          BenchSetup s2 = make_setup(scene, rhs_size, form, "input");
           const RunCost r = measure_run(s2, form, search, steps_for(rhs_size, quick));
           const double pp = static_cast<double>(c.pairs);
           const double pairs_run = pp * r.rhs_per_step / r.step_cpu;
@@ -460,9 +465,9 @@ int main(int argc, char** argv) {
         for (int rep = 0; rep < thread_reps; ++rep)
           for (int t = 1; t <= 2; ++t) {
             set_threads(t);
-            SceneSetup s1 = make_setup(scene, thread_size, form, "input");
+            BenchSetup s1 = make_setup(scene, thread_size, form, "input");
             const RhsCost c = measure_rhs(s1, form, "cell-list", seconds);
-            SceneSetup s2 = make_setup(scene, thread_size, form, "input");
+            BenchSetup s2 = make_setup(scene, thread_size, form, "input");
             const RunCost r = measure_run(s2, form, "cell-list", steps_for(thread_size, quick));
             n = c.particles;
             auto& l = loops[t - 1];
@@ -520,7 +525,7 @@ int main(int argc, char** argv) {
         for (const auto& form : forms) {
           std::vector<double> ns, ts, ws;
           for (long size : scaling_sizes) {
-            SceneSetup s = make_setup(scene, size, form, "input");
+            BenchSetup s = make_setup(scene, size, form, "input");
             const RunCost r = measure_run(s, form, search, steps_for(size, quick));
             const double pp = static_cast<double>(r.pairs);
             fmt::print("{:<10} {:<19} {:<10} {:>8} {:>6} {:>10.3f} {:>10.3f} {:>7.3f} {:>10.3e} {:>10.3e}\n", scene,
@@ -561,9 +566,9 @@ int main(int argc, char** argv) {
         RhsCost base;
         double base_step = 0;
         for (const auto& order : orders) {
-          SceneSetup s1 = make_setup(scene, size, "standard", order);
+          BenchSetup s1 = make_setup(scene, size, "standard", order);
           const RhsCost c = measure_rhs(s1, "standard", "cell-list", seconds);
-          SceneSetup s2 = make_setup(scene, size, "standard", order);
+          BenchSetup s2 = make_setup(scene, size, "standard", order);
           const RunCost r = measure_run(s2, "standard", "cell-list", steps_for(size, quick));
           if (order == "input") base = c, base_step = r.step_cpu;
           fmt::print("{:<10} {:>8} {:<9} {:>10.3f} {:>7.3f} {:>10.3f} {:>7.3f} {:>10.3f} {:>7.3f} {:>10.3f} {:>7.3f}\n",

@@ -139,12 +139,11 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
   const auto checkpoint_path = o.output / "checkpoint";
 
   SceneSetup setup = scene.build(params);  // refuses invalid geometry before any output exists
-  apply_formulation_parameters(params, *setup.model);
   const std::vector<long> ids = order_particles(setup, params);  // ids[k]: scene's number of particle k
   const long n = setup.model->particles();
   const double support = 2.0 * setup.model->h;
-  SphSystem<D> system(setup.model, make_formulation<D>(o.formulation, o.kernel, *setup.model), std::move(search),
-                      support, o.neighbour_skin * support);
+  SphSystem<D> system(setup.model, make_formulation<D>(o.formulation, o.kernel, *setup.model, params),
+                      std::move(search), support, o.neighbour_skin * support);
   for (auto& f : setup.forces) system.add_body_force(std::move(f));
 
   SundialsContext ctx;

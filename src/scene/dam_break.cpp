@@ -10,6 +10,7 @@
 
 #include "molsph/core/error.hpp"
 #include "molsph/physics/gravity.hpp"
+#include "molsph/physics/monaghan_artificial_viscosity.hpp"
 
 namespace molsph {
 namespace {
@@ -308,16 +309,18 @@ void DamBreakScene::declare_parameters(ParameterSet& p) const {
                    ParameterSet::Bounds::open);
   }
   // Formulation defaults for these scenes (paper/dam_break.md): artificial viscosity alpha = 0.1,
-  // ten times the paper's "typical" 0.01 (sec. 5.1), beta = 0, and the paper's XSPH
+  // ten times the paper's "typical" 0.01 (sec. 5.1), beta = 0; XSPH keeps the paper's
   // epsilon = 0.5. With alpha = 0.01 the acoustic ringing of the column settling onto the walls
   // is hardly damped, and at the default CFL step the paper's predictor-corrector, like every
   // two-stage explicit scheme, slowly amplifies undamped oscillations: a column at rest gains
   // energy (+0.7 % in 1.5 s at dx = 0.1; +27 % with alpha = 0 and XSPH off) and its bottom rows
   // pair up. alpha = 0.1 removes that and moves the surge front by at most 3 % (measured in
   // experiments/02_dam_break_validation, which also runs alpha = 0.01).
-  if (p.has("alpha")) p.set_default("alpha", "0.1");
-  if (p.has("beta")) p.set_default("beta", "0");
-  if (p.has("xsph_epsilon")) p.set_default("xsph_epsilon", "0.5");
+  // Only formulations with the term declared its keys (set_defaults sets nothing otherwise).
+  MonaghanViscosityParameters viscosity;
+  viscosity.alpha = 0.1;
+  viscosity.beta = 0.0;
+  viscosity.set_defaults(p);
 }
 
 DamBreakGeometry DamBreakScene::geometry(const ParameterSet& p) const {

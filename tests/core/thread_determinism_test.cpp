@@ -55,9 +55,7 @@ SceneSetup drop_setup(const std::string& formulation, ParameterSet& p) {
   declare_formulation_parameters(formulation, p);
   scene.declare_parameters(p);
   p.set("particles", "2000");
-  SceneSetup s = scene.build(p);
-  apply_formulation_parameters(p, *s.model);
-  return s;
+  return scene.build(p);
 }
 
 Outcome run(const std::string& formulation, const std::string& integrator, bool adaptive, int threads,
@@ -71,11 +69,10 @@ Outcome run(const std::string& formulation, const std::string& integrator, bool 
     scene.declare_parameters(p);
     p.set("dx", "0.04");
     s = scene.build(p);
-    apply_formulation_parameters(p, *s.model);
   } else {
     s = drop_setup(formulation, p);
   }
-  const auto system = test::system_of(s, formulation, 0.1, true);
+  const auto system = test::system_of(s, formulation, p, 0.1, true);
   SphSystem<2>& sys = *system;
   SundialsContext ctx;
   SerialVector y(sys.size(), ctx);
@@ -167,7 +164,7 @@ BOOST_AUTO_TEST_CASE(cell_list_is_the_same_for_any_thread_count) {
 BOOST_AUTO_TEST_CASE(step_rule_and_state_checks_are_the_same_for_any_thread_count) {
   ParameterSet p;
   SceneSetup s = drop_setup("standard", p);
-  const auto system = test::system_of(s, "standard", 0.1, false);
+  const auto system = test::system_of(s, "standard", p, 0.1, false);
   SphSystem<2>& sys = *system;
   std::vector<double> y(static_cast<std::size_t>(sys.size())), f(y.size());
   StateView<2> v(sys.layout(), y.data());

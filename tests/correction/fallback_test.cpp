@@ -23,7 +23,7 @@ namespace {
 
 constexpr double kH = 0.1;
 constexpr double kVolume = 0.01;  // (dx)^2 with dx ~ h / 1.3
-const double kDefaultThreshold = SphModel<2>{}.correction_threshold;
+const double kDefaultThreshold = FallbackBlendParameters{}.threshold;
 
 struct Neighbourhood {
   std::string name;

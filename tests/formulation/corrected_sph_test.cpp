@@ -58,7 +58,9 @@ System make_system(const Variant& v, std::shared_ptr<SphModel<2>> model, double 
   System s;
   s.model = std::move(model);
   const double support = 2.0 * s.model->h;
-  s.system = std::make_unique<SphSystem<2>>(s.model, make_formulation<2>(v.formulation, "cubic-spline", *s.model),
+  ParameterSet p = formulation_defaults(v.formulation);  // the variant's settings on the defaults
+  for (const auto& a : v.settings) p.set_assignment(a);
+  s.system = std::make_unique<SphSystem<2>>(s.model, make_formulation<2>(v.formulation, "cubic-spline", *s.model, p),
                                             make_neighbour_search<2>(search), support, skin * support);
   s.y.assign(static_cast<std::size_t>(s.system->size()), 0.0);
   return s;
@@ -76,7 +78,6 @@ System make_drop(const Variant& v, long particles, double skin, double velocity_
   p.set("particles", std::to_string(particles));
   for (const auto& a : v.settings) p.set_assignment(a);
   SceneSetup setup = scene.build(p);
-  apply_formulation_parameters(p, *setup.model);
   System s = make_system(v, setup.model, skin);
   StateView<2> y = s.state();
   y.x = setup.x;
@@ -397,7 +398,6 @@ BOOST_DATA_TEST_CASE(only_the_default_forms_feel_the_free_surface, bdata::make(k
   p.set("initial_density", "uniform");
   for (const auto& a : variant.settings) p.set_assignment(a);
   SceneSetup setup = scene.build(p);
-  apply_formulation_parameters(p, *setup.model);
   System s = make_system(variant, setup.model, 0.1);
   s.state().x = setup.x;
   s.state().rho.setConstant(1001.0);

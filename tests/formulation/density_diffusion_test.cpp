@@ -43,6 +43,7 @@ const std::vector<std::string> kFormulations = {"standard", "corrected", "standa
 /// A cloud with density rho(x) and zero velocity; masses m_i = rho_i V_i with the cloud's volumes.
 struct CloudState {
   std::shared_ptr<SphModel<2>> model = std::make_shared<SphModel<2>>();
+  bool diffusion = false;
   std::vector<double> data;
   long n = 0;
 };
@@ -53,7 +54,7 @@ CloudState cloud_state(const testing::IrregularCloud& c, Rho rho, bool diffusion
   s.n = c.x.cols();
   s.model->h = c.h;
   s.model->eos.B = TaitEos::stiffness_for(60.0, 1000.0, 7.0);
-  s.model->density_diffusion = diffusion ? DensityDiffusion::antuono2010 : DensityDiffusion::off;
+  s.diffusion = diffusion;
   s.model->mass.resize(s.n);
   s.data.assign(static_cast<std::size_t>(5 * s.n), 0.0);
   StateView<2> y(StateLayout<2>{s.n}, s.data.data());
@@ -67,7 +68,9 @@ CloudState cloud_state(const testing::IrregularCloud& c, Rho rho, bool diffusion
 
 /// drho/dt of every particle from the formulation `name` (cubic spline).
 Eigen::VectorXd density_rate(const std::string& name, const CloudState& s, const NeighbourList& nl) {
-  auto f = make_formulation<2>(name, "cubic-spline", *s.model);
+  ParameterSet p = formulation_defaults(name);
+  p.set("density_diffusion", s.diffusion ? "antuono2010" : "off");
+  auto f = make_formulation<2>(name, "cubic-spline", *s.model, p);
   std::vector<double> out(s.data.size(), 0.0);
   StateView<2> dydt(StateLayout<2>{s.n}, out.data());
   f->evaluate(ConstStateView<2>(StateLayout<2>{s.n}, s.data.data()), nl, dydt);
@@ -141,7 +144,7 @@ BOOST_DATA_TEST_CASE(linear_density_vanishes_in_the_interior, bdata::make(kFormu
     const Eigen::VectorXd d = density_rate(name, on, c.neighbours);
     BOOST_TEST(density_rate(name, off, c.neighbours).cwiseAbs().maxCoeff() == 0.0);
     const CubicSpline<2> kernel(c.h);
-    const double coefficient = on.model->delta * c.h * on.model->eos.c0(), eta2 = 0.01 * c.h * c.h;
+    const double coefficient = DensityDiffusionParameters{}.delta * c.h * on.model->eos.c0(), eta2 = 0.01 * c.h * c.h;
     double worst_lattice = 0.0, worst_excess = 0.0;
     long interior = 0;
     for (long i = 0; i < on.n; ++i) {
@@ -215,9 +218,8 @@ BOOST_DATA_TEST_CASE(hydrostatic_start_is_left_alone_in_the_interior, bdata::mak
   scene.declare_parameters(p);
   for (const char* a : {"dx=0.1", "column_width=4", "density_diffusion=antuono2010"}) p.set_assignment(a);
   const SceneSetup setup = scene.build(p);
-  SphModel<2> model = *setup.model;
-  apply_formulation_parameters(p, model);
-  BOOST_REQUIRE(model.density_diffusion == DensityDiffusion::antuono2010);
+  const SphModel<2> model = *setup.model;
+  BOOST_REQUIRE(DensityDiffusionParameters::read(p).on);
   const long n = model.particles();
   std::vector<double> data(static_cast<std::size_t>(5 * n), 0.0), out(data.size(), 0.0);
   StateView<2> y(StateLayout<2>{n}, data.data());
@@ -226,7 +228,7 @@ BOOST_DATA_TEST_CASE(hydrostatic_start_is_left_alone_in_the_interior, bdata::mak
   NeighbourList nl;
   BruteForceSearch<2> search;
   search.build(setup.x, 2.0 * model.h, nl);
-  auto f = make_formulation<2>(name, "cubic-spline", model);
+  auto f = make_formulation<2>(name, "cubic-spline", model, p);
   StateView<2> dydt(StateLayout<2>{n}, out.data());
   f->evaluate(ConstStateView<2>(y), nl, dydt);
   const double range = setup.rho.maxCoeff() - setup.rho.minCoeff(), margin = 4.0 * model.h;

@@ -37,11 +37,10 @@ Drop make_drop(const std::string& kernel, long particles, double skin, unsigned 
   p.set("beta", "0.5");  // exercise every term of eq. 24
   p.set("alpha", "0.5");
   SceneSetup s = scene.build(p);
-  apply_formulation_parameters(p, *s.model);
   Drop d;
   d.model = s.model;
   const double support = 2.0 * s.model->h;
-  d.system = std::make_unique<SphSystem<2>>(s.model, make_formulation<2>("standard", kernel, *s.model),
+  d.system = std::make_unique<SphSystem<2>>(s.model, make_formulation<2>("standard", kernel, *s.model, p),
                                             make_neighbour_search<2>("cell-list"), support, skin * support);
   d.y.assign(static_cast<std::size_t>(d.system->size()), 0.0);
   StateView<2> v(d.system->layout(), d.y.data());
@@ -133,7 +132,7 @@ BOOST_AUTO_TEST_CASE(uniform_state_at_rest_stays_at_rest) {
   const double dx = 0.1;
   model->h = 1.3 * dx;
   model->mass = Eigen::VectorXd::Constant(side * side, 1000.0 * dx * dx);
-  SphSystem<2> sys(model, make_formulation<2>("standard", "cubic-spline", *model),
+  SphSystem<2> sys(model, make_formulation<2>("standard", "cubic-spline", *model, formulation_defaults("standard")),
                    make_neighbour_search<2>("cell-list"), 2.0 * model->h, 0.1);
   std::vector<double> y(static_cast<std::size_t>(sys.size()), 0.0), f(y.size(), 1.0);
   StateView<2> s(sys.layout(), y.data());
@@ -150,9 +149,10 @@ BOOST_AUTO_TEST_CASE(pressure_pushes_two_close_particles_apart) {
   auto model = std::make_shared<SphModel<2>>();
   model->h = 0.1;
   model->mass = Eigen::VectorXd::Constant(2, 10.0);
-  model->alpha = 0.0;
-  model->xsph_epsilon = 0.0;
-  SphSystem<2> sys(model, make_formulation<2>("standard", "cubic-spline", *model),
+  ParameterSet p = formulation_defaults("standard");
+  p.set("alpha", "0");
+  p.set("xsph_epsilon", "0");
+  SphSystem<2> sys(model, make_formulation<2>("standard", "cubic-spline", *model, p),
                    make_neighbour_search<2>("brute-force"), 0.2, 0.0);
   std::vector<double> y(static_cast<std::size_t>(sys.size()), 0.0), f(y.size());
   StateView<2> s(sys.layout(), y.data());

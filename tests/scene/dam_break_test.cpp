@@ -265,7 +265,7 @@ BOOST_AUTO_TEST_CASE(a_particle_outside_the_tank_stops_the_run) {
     ParameterSet p = params_for(scene, {"dx=0.1", stop ? "wall_failure=stop" : "wall_failure=count"});
     SceneSetup s = scene.build(p);
     BOOST_TEST((s.model->containment != nullptr) == stop);
-    const auto system = test::system_of(s, "standard", 0.1, false);
+    const auto system = test::system_of(s, "standard", p, 0.1, false);
     SphSystem<2>& sys = *system;
     std::vector<double> y(static_cast<std::size_t>(sys.size()));
     StateView<2> v(sys.layout(), y.data());

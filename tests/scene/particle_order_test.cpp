@@ -40,25 +40,20 @@ bool is_permutation_of_n(const std::vector<long>& p) {
   return true;
 }
 
-SceneSetup drop_setup(const std::string& formulation, long particles) {
+SceneSetup drop_setup(const std::string& formulation, long particles, ParameterSet& p) {
   EllipticalDrop scene;
-  ParameterSet p;
   declare_formulation_parameters(formulation, p);
   scene.declare_parameters(p);
   p.set("particles", std::to_string(particles));
-  SceneSetup s = scene.build(p);
-  apply_formulation_parameters(p, *s.model);
-  return s;
+  return scene.build(p);
 }
 
-SceneSetup dam_setup(const std::string& formulation) {
+SceneSetup dam_setup(const std::string& formulation, ParameterSet& p) {
   DamBreakScene scene(false);
-  ParameterSet p;
   declare_formulation_parameters(formulation, p);
   scene.declare_parameters(p);
   p.set("dx", "0.05");  // 20 x 40 particles
   SceneSetup s = scene.build(p);
-  apply_formulation_parameters(p, *s.model);
   // The column starts at rest; a smooth velocity field (about 1 m/s) exercises the viscosity,
   // XSPH and continuity terms too.
   s.v.row(0) = (3.0 * s.x.row(1)).array().sin().matrix();
@@ -67,8 +62,8 @@ SceneSetup dam_setup(const std::string& formulation) {
 }
 
 /// dy/dt of the scene's initial state (fresh search, the scene's body forces).
-std::vector<double> rhs_of(SceneSetup& s, const std::string& formulation) {
-  const auto system = test::system_of(s, formulation, 0.0, true);
+std::vector<double> rhs_of(SceneSetup& s, const std::string& formulation, const ParameterSet& p) {
+  const auto system = test::system_of(s, formulation, p, 0.0, true);
   SphSystem<2>& sys = *system;
   std::vector<double> y(static_cast<std::size_t>(sys.size())), f(y.size());
   StateView<2> v(sys.layout(), y.data());
@@ -95,7 +90,8 @@ fs::path fresh_dir(const std::string& name) {
 BOOST_AUTO_TEST_SUITE(particle_order)
 
 BOOST_AUTO_TEST_CASE(orders_are_deterministic_permutations) {
-  const SceneSetup s = drop_setup("standard", 3000);
+  ParameterSet params;
+  const SceneSetup s = drop_setup("standard", 3000, params);
   const std::vector<long> input = locality_permutation(s.x, s.model->h, ParticleOrder::input);
   BOOST_TEST(is_permutation_of_n(input));
   BOOST_TEST(std::is_sorted(input.begin(), input.end()));
@@ -152,12 +148,13 @@ BOOST_AUTO_TEST_CASE(rhs_permutes) {
   for (const auto& entry : formulations()) {
     const std::string& form = entry.name;
     for (int scene = 0; scene < 2; ++scene) {
-      SceneSetup a = scene == 0 ? drop_setup(form, 2000) : dam_setup(form);
-      SceneSetup b = scene == 0 ? drop_setup(form, 2000) : dam_setup(form);
+      ParameterSet pa, pb;
+      SceneSetup a = scene == 0 ? drop_setup(form, 2000, pa) : dam_setup(form, pa);
+      SceneSetup b = scene == 0 ? drop_setup(form, 2000, pb) : dam_setup(form, pb);
       const long n = a.x.cols();
       const std::vector<long> perm = locality_permutation(b.x, b.model->h, ParticleOrder::hilbert);
       permute_particles(b, perm);
-      const std::vector<double> fa = rhs_of(a, form), fb = rhs_of(b, form);
+      const std::vector<double> fa = rhs_of(a, form, pa), fb = rhs_of(b, form, pb);
       const StateLayout<2> layout{n};
       const ConstStateView<2> va(layout, fa.data()), vb(layout, fb.data());
       // drho/dt is a sum of terms of size rho0 |grad v| ~ rho0 v_scale / L_scale; the corrected
@@ -187,9 +184,10 @@ BOOST_AUTO_TEST_CASE(rhs_permutes) {
 // a lost or misplaced particle would shift a by about 1e-4 or more.
 BOOST_AUTO_TEST_CASE(drop_semi_axes_agree_after_a_run) {
   auto semi_axes = [](bool reorder) {
-    SceneSetup s = drop_setup("standard", 2000);
+    ParameterSet p;
+    SceneSetup s = drop_setup("standard", 2000, p);
     if (reorder) permute_particles(s, locality_permutation(s.x, s.model->h, ParticleOrder::hilbert));
-    const auto system = test::system_of(s, "standard", 0.1, false);
+    const auto system = test::system_of(s, "standard", p, 0.1, false);
     SphSystem<2>& sys = *system;
     SundialsContext ctx;
     SerialVector y(sys.size(), ctx);

@@ -15,12 +15,13 @@
 namespace molsph::test {
 
 /// The system of `s` with `formulation` (cubic spline, cell list, Verlet skin = skin_fraction of
-/// the support 2h); with_forces moves the scene's body forces into it.
+/// the support 2h), its terms' constants from `p`; with_forces moves the scene's body forces into it.
 inline std::unique_ptr<SphSystem<kSceneDim>> system_of(SceneSetup& s, const std::string& formulation,
-                                                       double skin_fraction, bool with_forces) {
+                                                       const ParameterSet& p, double skin_fraction,
+                                                       bool with_forces) {
   const double support = 2.0 * s.model->h;
   auto sys = std::make_unique<SphSystem<kSceneDim>>(
-      s.model, make_formulation<kSceneDim>(formulation, "cubic-spline", *s.model),
+      s.model, make_formulation<kSceneDim>(formulation, "cubic-spline", *s.model, p),
       make_neighbour_search<kSceneDim>("cell-list"), support, skin_fraction * support);
   if (with_forces) {
     for (auto& f : s.forces) sys->add_body_force(std::move(f));

@@ -201,7 +201,6 @@ BOOST_AUTO_TEST_CASE(a_particle_thrown_at_the_wall_is_turned_back) {
   declare_formulation_parameters("standard", p);
   scene.declare_parameters(p);
   SceneSetup s = scene.build(p);
-  apply_formulation_parameters(p, *s.model);
   const DamBreakGeometry g = scene.geometry(p);
   const double v = 2.0 * std::sqrt(2.0 * kG * g.column_height), r0 = g.r0;
   const LennardJonesLaw law{5.0 * kG * g.column_height, r0};
@@ -221,7 +220,7 @@ BOOST_AUTO_TEST_CASE(a_particle_thrown_at_the_wall_is_turned_back) {
   for (const Throw& th : throws) {
     auto model = std::make_shared<SphModel<2>>(*s.model);
     model->mass = Eigen::VectorXd::Constant(1, s.model->mass[0]);
-    SphSystem<2> system(model, make_formulation<2>("standard", "cubic-spline", *model),
+    SphSystem<2> system(model, make_formulation<2>("standard", "cubic-spline", *model, p),
                         make_neighbour_search<2>("cell-list"), 2.0 * model->h, 0.2 * model->h);
     system.add_body_force(std::make_unique<Gravity<2>>(Gravity<2>::downward(kG)));
     system.add_body_force(std::make_unique<LennardJonesWall<2>>(s.boundary, law));

@@ -19,6 +19,8 @@
 // One threshold parameter: q_hi = threshold, q_lo = threshold / 2.
 #pragma once
 
+#include "molsph/core/parameter_set.hpp"
+
 namespace molsph {
 
 class FallbackBlend {
@@ -40,6 +42,26 @@ class FallbackBlend {
 
  private:
   double hi_, lo_;
+};
+
+/// The threshold of the corrected formulations' mixed kernel-gradient correction (eq. 17-21,
+/// gradient_correction.hpp), a run parameter of the formulations that correct: the full
+/// correction where the condition measure sigma_min(L) >= threshold, a smooth blend towards the
+/// Shepard gradient below it, the Shepard gradient alone below threshold / 2.
+/// Measured sigma_min(L) (cubic spline, h = 1.3 dx): 0.9-1.02 in the interior, about 0.45 at a
+/// free surface or a right-angled corner, 0.36 in a filament two particles thick, 0 for
+/// collinear neighbours or fewer than two. 0.25 corrects all of these but the degenerate ones.
+struct FallbackBlendParameters {
+  double threshold = 0.25;
+
+  void declare(ParameterSet& p) const {
+    p.declare_real("correction_threshold", threshold, 1.0e-3, 1.0,
+                   "gradient correction used in full where sigma_min(L) >= this, Shepard gradient below half of it");
+  }
+  [[nodiscard]] static FallbackBlendParameters read(const ParameterSet& p) {
+    return {p.real("correction_threshold")};
+  }
+  [[nodiscard]] FallbackBlend blend() const { return FallbackBlend(threshold); }
 };
 
 }  // namespace molsph

@@ -43,7 +43,8 @@
 //
 // Density diffusion (density_diffusion_antuono2010.hpp, not in the paper) is a compile-time
 // switch: when on, D_i is added to eq. (31), with the renormalised density gradient taken from
-// the corrected gradients this formulation computes anyway.
+// the corrected gradients this formulation computes anyway. This file declares the parameters
+// it reads and its registry entry (registry.hpp lists it).
 //
 // Where the correction matrix is singular or badly conditioned the operator falls back
 // smoothly to the Shepard gradient (gradient_correction.hpp, fallback_blend.hpp); the
@@ -52,16 +53,49 @@
 
 #include <algorithm>
 #include <limits>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "molsph/core/parameter_set.hpp"
+#include "molsph/correction/fallback_blend.hpp"
 #include "molsph/correction/gradient_correction.hpp"
 #include "molsph/formulation/density_diffusion_antuono2010.hpp"
 #include "molsph/formulation/formulation.hpp"
+#include "molsph/kernel/registry.hpp"
 #include "molsph/physics/sph_model.hpp"
 
 namespace molsph {
+
+/// The momentum equation (30), with G_ij the corrected gradient at x_i of j's kernel:
+/// variational = -(1/rho_i) sum_j V_j T_j G_ji (Bonet and Lok 1999), collocation = div T at x_i.
+enum class CorrectedMomentum { variational, collocation };
+
+/// The constants of corrected SPH's terms.
+struct CorrectedSphParameters {
+  double mu = 1.0e-3;  // physical dynamic viscosity, eq. (2), (30)-(33); water's, Pa s
+  CorrectedMomentum momentum_form = CorrectedMomentum::variational;
+  DensityDiffusionParameters diffusion;
+  FallbackBlendParameters correction;
+
+  /// Declares the keys corrected SPH reads, these values as defaults (no artificial viscosity
+  /// and no XSPH, eq. 30-33).
+  void declare(ParameterSet& p) const {
+    p.declare_real("mu", mu, 0.0, 1.0e6, "dynamic viscosity mu in T = -p I + 2 mu dev D, Pa s, eq. 2");
+    p.declare_choice("momentum_form", momentum_form == CorrectedMomentum::variational ? "variational" : "collocation",
+                     {"variational", "collocation"},
+                     "eq. 30: Bonet and Lok's conservative form (variational) or div T at x_i (collocation)");
+    diffusion.declare(p);
+    correction.declare(p);
+  }
+  [[nodiscard]] static CorrectedSphParameters read(const ParameterSet& p) {
+    return {p.real("mu"),
+            p.choice("momentum_form") == "variational" ? CorrectedMomentum::variational
+                                                       : CorrectedMomentum::collocation,
+            DensityDiffusionParameters::read(p), FallbackBlendParameters::read(p)};
+  }
+};
 
 /// The counters every corrected formulation reports (series.csv columns).
 inline std::vector<std::string> correction_counter_names() {
@@ -107,21 +141,22 @@ class CorrectedSph final : public Formulation<Dim> {
   using Vector = Eigen::Matrix<double, Dim, 1>;
   using Matrix = Eigen::Matrix<double, Dim, Dim>;
 
-  CorrectedSph(const SphModel<Dim>& model)  // NOLINT(google-explicit-constructor)
-      : model_(model), kernel_(model.h), correction_(kernel_, FallbackBlend(model.correction_threshold)),
+  CorrectedSph(const SphModel<Dim>& model, const CorrectedSphParameters& p)
+      : model_(model), mu_(p.mu), kernel_(model.h), correction_(kernel_, p.correction.blend()),
         volume_(model.particles()), pressure_(model.particles()),
         gradient_(static_cast<std::size_t>(model.particles())),
         velocity_gradient_(static_cast<std::size_t>(model.particles()), Matrix::Zero()),
         stress_(static_cast<std::size_t>(model.particles()), Matrix::Zero()),
         weighted_stress_(Form == CorrectedMomentum::variational ? gradient_.size() : 0),
-        weighted_shepard_(Form == CorrectedMomentum::variational ? gradient_.size() : 0), diffusion_(model) {}
+        weighted_shepard_(Form == CorrectedMomentum::variational ? gradient_.size() : 0),
+        diffusion_(p.diffusion, model) {}
 
   [[nodiscard]] const char* name() const override { return "corrected"; }
 
   void evaluate(const ConstStateView<Dim>& y, const NeighbourList& nl, StateView<Dim>& dydt) override {
     const long n = y.particles();
     const auto& m = model_.mass;
-    const double mu = model_.mu;
+    const double mu = mu_;
 
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) {
@@ -200,6 +235,7 @@ class CorrectedSph final : public Formulation<Dim> {
 
  private:
   const SphModel<Dim>& model_;
+  double mu_;
   Kernel kernel_;
   GradientCorrection<Dim, Kernel> correction_;
   Eigen::VectorXd volume_, pressure_;
@@ -209,6 +245,31 @@ class CorrectedSph final : public Formulation<Dim> {
   std::vector<Vector> weighted_shepard_;
   CorrectionCounters counters_;
   DensityDiffusionTerm<Dim, Diffusion> diffusion_;
+};
+
+/// Corrected SPH's registry entry (registry.hpp).
+struct CorrectedSphEntry {
+  static constexpr const char* name = "corrected";
+  static constexpr const char* equations = "eq. 30-33";
+  static constexpr const char* description =
+      "div of the full stress with physical viscosity mu, mixed kernel-gradient correction (Bonet and Lok 1999)";
+
+  static void declare_parameters(ParameterSet& p) { CorrectedSphParameters{}.declare(p); }
+
+  template <int Dim>
+  static std::unique_ptr<Formulation<Dim>> make(const std::string& kernel, const SphModel<Dim>& model,
+                                                const ParameterSet& p) {
+    const CorrectedSphParameters q = CorrectedSphParameters::read(p);
+    return with_kernel<Dim>(kernel, [&](auto* k) {
+      return with_density_diffusion(q.diffusion, [&](auto diffusion) -> std::unique_ptr<Formulation<Dim>> {
+        using K = std::remove_pointer_t<decltype(k)>;
+        constexpr bool D = decltype(diffusion)::value;
+        if (q.momentum_form == CorrectedMomentum::variational)
+          return std::make_unique<CorrectedSph<Dim, K, CorrectedMomentum::variational, D>>(model, q);
+        return std::make_unique<CorrectedSph<Dim, K, CorrectedMomentum::collocation, D>>(model, q);
+      });
+    });
+  }
 };
 
 }  // namespace molsph

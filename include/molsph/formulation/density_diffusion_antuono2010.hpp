@@ -45,19 +45,41 @@
 
 #include <Eigen/Core>
 
+#include "molsph/core/parameter_set.hpp"
+#include "molsph/correction/fallback_blend.hpp"
 #include "molsph/correction/gradient_correction.hpp"
 #include "molsph/neighbour/neighbour_list.hpp"
 #include "molsph/physics/sph_model.hpp"
 
 namespace molsph {
 
+/// `density_diffusion` and `delta`: every formulation declares them (off by default, the
+/// paper's equations).
+struct DensityDiffusionParameters {
+  bool on = false;
+  double delta = 0.1;         // Antuono et al.'s value
+  double eta2_factor = 0.01;  // eta^2 = 0.01 h^2 in psi_ij, as in eq. (25); not a run parameter
+
+  void declare(ParameterSet& p) const {
+    p.declare_choice("density_diffusion", on ? "antuono2010" : "off", {"off", "antuono2010"},
+                     "density diffusion in the continuity equation: off or delta-SPH (Antuono et al. 2010)");
+    p.declare_real("delta", delta, 0.0, 10.0, "delta-SPH coefficient delta of density_diffusion=antuono2010");
+  }
+  [[nodiscard]] static DensityDiffusionParameters read(const ParameterSet& p) {
+    DensityDiffusionParameters d;
+    d.on = p.choice("density_diffusion") == "antuono2010";
+    d.delta = p.real("delta");
+    return d;
+  }
+};
+
 template <int Dim>
 class DensityDiffusionAntuono2010 {
  public:
   using Vector = Eigen::Matrix<double, Dim, 1>;
 
-  explicit DensityDiffusionAntuono2010(const SphModel<Dim>& model)
-      : coefficient_(model.delta * model.h * model.eos.c0()), eta2_(model.eta2_factor * model.h * model.h),
+  DensityDiffusionAntuono2010(const DensityDiffusionParameters& p, const SphModel<Dim>& model)
+      : coefficient_(p.delta * model.h * model.eos.c0()), eta2_(p.eta2_factor * model.h * model.h),
         gradient_(Dim, model.particles()) {}
 
   /// delta h c0, the factor of D_i.
@@ -106,8 +128,8 @@ class DensityDiffusionAntuono2010 {
 
 /// The empty stand-in a formulation holds when the term is off (nothing stored, nothing run).
 struct NoDensityDiffusion {
-  template <class Model>
-  explicit NoDensityDiffusion(const Model& /*model*/) {}
+  template <class... Args>
+  explicit NoDensityDiffusion(const Args&... /*args*/) {}
 };
 
 /// The term with its own gradient correction, for a formulation that has no corrected gradient
@@ -115,8 +137,9 @@ struct NoDensityDiffusion {
 template <int Dim, class Kernel>
 class DensityDiffusionWithCorrection {
  public:
-  explicit DensityDiffusionWithCorrection(const SphModel<Dim>& model)
-      : term_(model), correction_(Kernel(model.h), FallbackBlend(model.correction_threshold)),
+  DensityDiffusionWithCorrection(const DensityDiffusionParameters& p, const FallbackBlendParameters& blend,
+                                 const SphModel<Dim>& model)
+      : term_(p, model), correction_(Kernel(model.h), blend.blend()),
         volume_(model.particles()), gradient_(static_cast<std::size_t>(model.particles())) {}
 
   template <class State>
@@ -145,5 +168,13 @@ class DensityDiffusionWithCorrection {
 
 template <int Dim, bool On>
 using DensityDiffusionTerm = std::conditional_t<On, DensityDiffusionAntuono2010<Dim>, NoDensityDiffusion>;
+
+/// Calls f with std::bool_constant<on> for the switch: each formulation is instantiated with
+/// and without the term, and only the chosen one runs.
+template <class F>
+auto with_density_diffusion(const DensityDiffusionParameters& p, F&& f) {
+  if (p.on) return f(std::true_type{});
+  return f(std::false_type{});
+}
 
 }  // namespace molsph

@@ -34,48 +34,87 @@
 //   the difference form, equal to the printed sum because sum_j V_j G_ij = 0.
 // - No XSPH: eq. (35) moves the particles with v.
 //
-// The viscosity is a compile-time switch as in standard SPH (alpha = beta = 0 removes it), and so
-// is density diffusion (density_diffusion_antuono2010.hpp, not in the paper: D_i added to eq. 35,
-// the renormalised density gradient from the corrected gradients computed anyway).
+// The viscosity is standard SPH's part (physics/monaghan_artificial_viscosity.hpp; alpha = beta
+// = 0 removes it from the pair loop), and density diffusion a compile-time switch
+// (density_diffusion_antuono2010.hpp, not in the paper: D_i added to eq. 35, the renormalised
+// density gradient from the corrected gradients computed anyway). This file declares the
+// parameters it reads and its registry entry (registry.hpp lists it).
 #pragma once
 
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "molsph/core/parameter_set.hpp"
+#include "molsph/correction/fallback_blend.hpp"
 #include "molsph/formulation/corrected_sph.hpp"
 #include "molsph/formulation/density_diffusion_antuono2010.hpp"
 #include "molsph/formulation/formulation.hpp"
+#include "molsph/kernel/registry.hpp"
+#include "molsph/physics/monaghan_artificial_viscosity.hpp"
 #include "molsph/physics/sph_model.hpp"
 
 namespace molsph {
 
-template <int Dim, class Kernel, CorrectedPairGradient PairGradient, bool Viscosity, bool Diffusion = false>
+/// The kernel gradient in the pair term (34): (G_ij - G_ji)/2, G_ij or -G_ji.
+enum class CorrectedPairGradient { antisymmetric, collocation, transpose };
+
+/// The constants of standard-corrected SPH's terms.
+struct StandardCorrectedSphParameters {
+  MonaghanViscosityParameters viscosity;
+  CorrectedPairGradient pair_gradient = CorrectedPairGradient::antisymmetric;
+  DensityDiffusionParameters diffusion;
+  FallbackBlendParameters correction;
+
+  /// Declares the keys standard-corrected SPH reads, these values as defaults (no XSPH, eq. 35).
+  void declare(ParameterSet& p) const {
+    viscosity.declare(p);
+    p.declare_choice("pair_gradient", pair_gradient_name(pair_gradient), {"antisymmetric", "collocation", "transpose"},
+                     "kernel gradient of eq. 34: (G_ij - G_ji)/2, G_ij or -G_ji (G_ij: corrected, at x_i, of j's kernel)");
+    diffusion.declare(p);
+    correction.declare(p);
+  }
+  [[nodiscard]] static StandardCorrectedSphParameters read(const ParameterSet& p) {
+    const std::string& g = p.choice("pair_gradient");
+    return {MonaghanViscosityParameters::read(p),
+            g == "antisymmetric" ? CorrectedPairGradient::antisymmetric
+            : g == "collocation" ? CorrectedPairGradient::collocation
+                                 : CorrectedPairGradient::transpose,
+            DensityDiffusionParameters::read(p), FallbackBlendParameters::read(p)};
+  }
+  [[nodiscard]] static const char* pair_gradient_name(CorrectedPairGradient g) {
+    return g == CorrectedPairGradient::antisymmetric ? "antisymmetric"
+           : g == CorrectedPairGradient::collocation ? "collocation"
+                                                     : "transpose";
+  }
+};
+
+/// Viscosity: MonaghanArtificialViscosity or NoViscosity; Diffusion: the density-diffusion term
+/// on or off.
+template <int Dim, class Kernel, CorrectedPairGradient PairGradient, class Viscosity, bool Diffusion = false>
 class StandardCorrectedSph final : public Formulation<Dim> {
  public:
   using Vector = Eigen::Matrix<double, Dim, 1>;
 
-  StandardCorrectedSph(const SphModel<Dim>& model)  // NOLINT(google-explicit-constructor)
-      : model_(model), kernel_(model.h), correction_(kernel_, FallbackBlend(model.correction_threshold)),
-        volume_(model.particles()), pr_(model.particles()), c_(model.particles()),
-        gradient_(static_cast<std::size_t>(model.particles())), diffusion_(model) {}
+  StandardCorrectedSph(const SphModel<Dim>& model, const StandardCorrectedSphParameters& p)
+      : model_(model), kernel_(model.h), correction_(kernel_, p.correction.blend()),
+        volume_(model.particles()), pr_(model.particles()), viscosity_(p.viscosity, model.h, model.particles()),
+        gradient_(static_cast<std::size_t>(model.particles())), diffusion_(p.diffusion, model) {}
 
   [[nodiscard]] const char* name() const override { return "standard-corrected"; }
 
   void evaluate(const ConstStateView<Dim>& y, const NeighbourList& nl, StateView<Dim>& dydt) override {
     const long n = y.particles();
     const auto& m = model_.mass;
-    const double h = model_.h;
-    const double eta2 = model_.eta2_factor * h * h;
-    const double alpha = model_.alpha, beta = model_.beta;
 
-    // Per-particle quantities: V_i, p_i / rho_i^2 and the sound speed.
+    // Per-particle quantities: V_i, p_i / rho_i^2 (and the viscosity's sound speed).
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) {
       const double rho = y.rho[i];
       volume_[i] = m[i] / rho;
       pr_[i] = model_.eos.pressure(rho) / (rho * rho);
-      if constexpr (Viscosity) c_[i] = model_.eos.sound_speed(rho);
+      viscosity_.particle(i, rho, model_.eos);
     }
 
     counters_ = compute_corrected_gradients(correction_, y, nl, volume_, gradient_);
@@ -99,13 +138,8 @@ class StandardCorrectedSph final : public Formulation<Dim> {
         const Vector gij = gi(w, grad_w);
         const Vector dv = y.v.col(j) - vi;
         double coeff = pr_[i] + pr_[j];
-        if constexpr (Viscosity) {
-          const double vr = -dv.dot(dx);  // v_ij . x_ij of eq. (24)-(26)
-          const double mu_ij = h * vr / (r2 + eta2);
-          const double pi_ij =
-              (-alpha * 0.5 * (c_[i] + c_[j]) * mu_ij + beta * mu_ij * mu_ij) / (0.5 * (y.rho[i] + y.rho[j]));
-          coeff += vr < 0.0 ? pi_ij : 0.0;
-        }
+        if constexpr (Viscosity::enabled)  // v_ij . x_ij = -dv . dx in eq. (24)-(26)
+          coeff += viscosity_.pair(i, j, -dv.dot(dx), r2, y.rho[i], y.rho[j]);
         if constexpr (PairGradient == CorrectedPairGradient::collocation) {
           acc -= (m[j] * coeff) * gij;
         } else {
@@ -135,10 +169,43 @@ class StandardCorrectedSph final : public Formulation<Dim> {
   const SphModel<Dim>& model_;
   Kernel kernel_;
   GradientCorrection<Dim, Kernel> correction_;
-  Eigen::VectorXd volume_, pr_, c_;
+  Eigen::VectorXd volume_, pr_;
+  Viscosity viscosity_;
   std::vector<CorrectedGradient<Dim>> gradient_;
   CorrectionCounters counters_;
   DensityDiffusionTerm<Dim, Diffusion> diffusion_;
+};
+
+/// Standard-corrected SPH's registry entry (registry.hpp).
+struct StandardCorrectedSphEntry {
+  static constexpr const char* name = "standard-corrected";
+  static constexpr const char* equations = "eq. 34-35";
+  static constexpr const char* description =
+      "symmetric pressure and artificial viscosity with the corrected kernel gradient";
+
+  static void declare_parameters(ParameterSet& p) { StandardCorrectedSphParameters{}.declare(p); }
+
+  template <int Dim>
+  static std::unique_ptr<Formulation<Dim>> make(const std::string& kernel, const SphModel<Dim>& model,
+                                                const ParameterSet& p) {
+    const StandardCorrectedSphParameters q = StandardCorrectedSphParameters::read(p);
+    return with_kernel<Dim>(kernel, [&](auto* k) {
+      return with_viscosity(q.viscosity, [&](auto* v) {
+        return with_density_diffusion(q.diffusion, [&](auto diffusion) -> std::unique_ptr<Formulation<Dim>> {
+          using K = std::remove_pointer_t<decltype(k)>;
+          using V = std::remove_pointer_t<decltype(v)>;
+          constexpr bool D = decltype(diffusion)::value;
+          using G = CorrectedPairGradient;
+          switch (q.pair_gradient) {
+            case G::antisymmetric: return std::make_unique<StandardCorrectedSph<Dim, K, G::antisymmetric, V, D>>(model, q);
+            case G::collocation: return std::make_unique<StandardCorrectedSph<Dim, K, G::collocation, V, D>>(model, q);
+            case G::transpose: break;
+          }
+          return std::make_unique<StandardCorrectedSph<Dim, K, G::transpose, V, D>>(model, q);
+        });
+      });
+    });
+  }
 };
 
 }  // namespace molsph

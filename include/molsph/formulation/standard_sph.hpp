@@ -18,26 +18,56 @@
 // The pair terms are pairwise antisymmetric and central, so linear and angular momentum are
 // conserved to round-off; masses are constant, so mass is conserved exactly.
 //
-// Viscosity, XSPH and density diffusion (density_diffusion_antuono2010.hpp, not in the paper;
-// it adds D_i to eq. 23) are compile-time switches chosen at set-up (make_formulation): a scene
-// that turns one off never evaluates it in the pair loop.
+// Its pair terms are parts chosen at set-up (StandardSphEntry::make): the artificial viscosity
+// (physics/monaghan_artificial_viscosity.hpp), XSPH (physics/xsph_monaghan1989.hpp) and density
+// diffusion (density_diffusion_antuono2010.hpp, not in the paper; it adds D_i to eq. 23). A run
+// that turns one off never evaluates it in the pair loop. This file declares the parameters it
+// reads and its registry entry (registry.hpp lists it).
 #pragma once
 
 #include <cmath>
+#include <memory>
+#include <string>
 #include <vector>
 
+#include "molsph/core/parameter_set.hpp"
+#include "molsph/correction/fallback_blend.hpp"
 #include "molsph/formulation/density_diffusion_antuono2010.hpp"
 #include "molsph/formulation/formulation.hpp"
+#include "molsph/kernel/registry.hpp"
+#include "molsph/physics/monaghan_artificial_viscosity.hpp"
 #include "molsph/physics/sph_model.hpp"
+#include "molsph/physics/xsph_monaghan1989.hpp"
 
 namespace molsph {
 
-template <int Dim, class Kernel, bool Viscosity, bool Xsph, bool Diffusion = false>
+/// The constants of standard SPH's terms, with the paper's defaults (sec. 5.1, note 4).
+struct StandardSphParameters {
+  MonaghanViscosityParameters viscosity;
+  XsphParameters xsph;
+  DensityDiffusionParameters diffusion;
+  // Only for the density-diffusion term's own gradient correction; not a run parameter here.
+  FallbackBlendParameters correction;
+
+  /// Declares the keys standard SPH reads, these values as defaults (the order is help's).
+  void declare(ParameterSet& p) const {
+    viscosity.declare(p);
+    xsph.declare(p);
+    diffusion.declare(p);
+  }
+  [[nodiscard]] static StandardSphParameters read(const ParameterSet& p) {
+    return {MonaghanViscosityParameters::read(p), XsphParameters::read(p), DensityDiffusionParameters::read(p), {}};
+  }
+};
+
+/// Viscosity: MonaghanArtificialViscosity or NoViscosity; Transport: XsphMonaghan1989<Dim> or
+/// NoXsph<Dim>; Diffusion: the density-diffusion term on or off.
+template <int Dim, class Kernel, class Viscosity, class Transport, bool Diffusion = false>
 class StandardSph final : public Formulation<Dim> {
  public:
-  StandardSph(const SphModel<Dim>& model)  // NOLINT(google-explicit-constructor)
-      : model_(model), kernel_(model.h), pr_(model.particles()), c_(model.particles()),
-        u_(Dim, model.particles()), diffusion_(model) {}
+  StandardSph(const SphModel<Dim>& model, const StandardSphParameters& p)
+      : model_(model), kernel_(model.h), pr_(model.particles()), viscosity_(p.viscosity, model.h, model.particles()),
+        transport_(p.xsph, model.particles()), diffusion_(p.diffusion, p.correction, model) {}
 
   [[nodiscard]] const char* name() const override { return "standard"; }
 
@@ -45,33 +75,18 @@ class StandardSph final : public Formulation<Dim> {
                 StateView<Dim>& dydt) override {
     const long n = y.particles();
     const auto& m = model_.mass;
-    const double h = model_.h;
-    const double eta2 = model_.eta2_factor * h * h;
-    const double alpha = model_.alpha, beta = model_.beta, eps = model_.xsph_epsilon;
 
-    // Per-particle quantities: p_i / rho_i^2 and the sound speed.
+    // Per-particle quantities: p_i / rho_i^2 (and the viscosity's sound speed).
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) {
       const double rho = y.rho[i];
       pr_[i] = model_.eos.pressure(rho) / (rho * rho);
-      if constexpr (Viscosity) c_[i] = model_.eos.sound_speed(rho);
+      viscosity_.particle(i, rho, model_.eos);
     }
 
     // The transport velocity u = v* of eq. (28), needed for all j before the main pass.
-    if constexpr (Xsph) {
-#pragma omp parallel for schedule(static)
-      for (long i = 0; i < n; ++i) {
-        Eigen::Matrix<double, Dim, 1> sum = Eigen::Matrix<double, Dim, 1>::Zero();
-        for (long s = nl.begin(i); s < nl.end(i); ++s) {
-          const long j = nl.indices[static_cast<std::size_t>(s)];
-          const double r = std::sqrt(squared_distance<Dim>(y.x.col(i), y.x.col(j)));
-          const double w = m[j] * kernel_.value(r) / (0.5 * (y.rho[i] + y.rho[j]));
-          sum += w * (y.v.col(j) - y.v.col(i));
-        }
-        u_.col(i) = y.v.col(i) + eps * sum;
-      }
-    }
-    const auto& u = transport_velocity(y);
+    if constexpr (Transport::enabled) transport_.prepare(kernel_, m, y, nl);
+    const auto u = transport_.velocity(y);
     if constexpr (Diffusion) diffusion_.prepare(model_, y, nl);
 
 #pragma omp parallel for schedule(static)
@@ -80,21 +95,15 @@ class StandardSph final : public Formulation<Dim> {
       double div = 0.0;  // sum_j V_j (u_i - u_j) . grad_i W_ij
       [[maybe_unused]] double diffusion = 0.0;  // sum_j V_j psi_ij . grad_i W_ij
       const auto xi = y.x.col(i);
-      const auto vi = y.v.col(i);
+      [[maybe_unused]] const auto vi = y.v.col(i);
       for (long s = nl.begin(i); s < nl.end(i); ++s) {
         const long j = nl.indices[static_cast<std::size_t>(s)];
         const Eigen::Matrix<double, Dim, 1> dx = xi - y.x.col(j);
         const double r2 = dx.squaredNorm();
         const Eigen::Matrix<double, Dim, 1> grad = kernel_.gradient_factor(std::sqrt(r2)) * dx;
         double coeff = pr_[i] + pr_[j];
-        if constexpr (Viscosity) {
-          const double vr = (vi - y.v.col(j)).dot(dx);
-          const double mu_ij = h * vr / (r2 + eta2);
-          const double pi_ij =
-              (-alpha * 0.5 * (c_[i] + c_[j]) * mu_ij + beta * mu_ij * mu_ij) /
-              (0.5 * (y.rho[i] + y.rho[j]));
-          coeff += vr < 0.0 ? pi_ij : 0.0;
-        }
+        if constexpr (Viscosity::enabled)
+          coeff += viscosity_.pair(i, j, (vi - y.v.col(j)).dot(dx), r2, y.rho[i], y.rho[j]);
         acc -= (m[j] * coeff) * grad;
         div += m[j] / y.rho[j] * (u.col(i) - u.col(j)).dot(grad);
         if constexpr (Diffusion) diffusion += diffusion_.term().pair(y, i, j, dx, r2, grad, diffusion_.volume()[j]);
@@ -107,18 +116,41 @@ class StandardSph final : public Formulation<Dim> {
   }
 
  private:
-  // v* when XSPH is on; the velocity block itself otherwise (no copy).
-  template <class View>
-  auto transport_velocity(const View& y) const {
-    if constexpr (Xsph) return Eigen::Ref<const Eigen::Matrix<double, Dim, Eigen::Dynamic>>(u_);
-    else return Eigen::Ref<const Eigen::Matrix<double, Dim, Eigen::Dynamic>>(y.v);
-  }
-
   const SphModel<Dim>& model_;
   Kernel kernel_;
-  Eigen::VectorXd pr_, c_;
-  Eigen::Matrix<double, Dim, Eigen::Dynamic> u_;
+  Eigen::VectorXd pr_;
+  Viscosity viscosity_;
+  Transport transport_;
   std::conditional_t<Diffusion, DensityDiffusionWithCorrection<Dim, Kernel>, NoDensityDiffusion> diffusion_;
+};
+
+/// Standard SPH's registry entry (registry.hpp): its name, parameters and the composition of
+/// its parts from them.
+struct StandardSphEntry {
+  static constexpr const char* name = "standard";
+  static constexpr const char* equations = "eq. 22-29";
+  static constexpr const char* description =
+      "symmetric pressure, Monaghan artificial viscosity, XSPH (Monaghan 1992)";
+
+  static void declare_parameters(ParameterSet& p) { StandardSphParameters{}.declare(p); }
+
+  template <int Dim>
+  static std::unique_ptr<Formulation<Dim>> make(const std::string& kernel, const SphModel<Dim>& model,
+                                                const ParameterSet& p) {
+    const StandardSphParameters q = StandardSphParameters::read(p);
+    return with_kernel<Dim>(kernel, [&](auto* k) {
+      return with_viscosity(q.viscosity, [&](auto* v) {
+        return with_xsph<Dim>(q.xsph, [&](auto* t) {
+          return with_density_diffusion(q.diffusion, [&](auto diffusion) -> std::unique_ptr<Formulation<Dim>> {
+            using K = std::remove_pointer_t<decltype(k)>;
+            using V = std::remove_pointer_t<decltype(v)>;
+            using T = std::remove_pointer_t<decltype(t)>;
+            return std::make_unique<StandardSph<Dim, K, V, T, decltype(diffusion)::value>>(model, q);
+          });
+        });
+      });
+    });
+  }
 };
 
 }  // namespace molsph
