@@ -34,22 +34,24 @@ void reorder(SceneSetup<Dim>& s, const std::string& order) {
 
 /// The scene at about `particles` fluid particles: the drop's ring layout, or the dam break's
 /// 1 m x 2 m column at dx = 1 / round(sqrt(N / 2)) (2 m^2 fluid particles for m columns).
-SceneSetup<2> make_setup(const std::string& scene_name, long particles, const std::string& formulation,
+BenchSetup<2> make_setup(const std::string& scene_name, long particles, const std::string& formulation,
                       const std::string& order) {
   const bool drop = scene_name == "drop";
   const SceneOf<2>& scene = as_scene_of<2>(find_scene(drop ? "elliptical-drop" : "dam-break"));
   const long m = std::max(2L, std::lround(std::sqrt(0.5 * static_cast<double>(particles))));
   const std::string size =
       drop ? fmt::format("particles={}", particles) : fmt::format("dx={:.17g}", 1.0 / static_cast<double>(m));
-  SceneSetup<2> s = build_scene(scene, scene_parameters(scene, formulation, {size}));
-  reorder(s, order);
+  BenchSetup<2> s;
+  s.params = scene_parameters(scene, formulation, {size});
+  static_cast<SceneSetup<2>&>(s) = scene.build(s.params);
+  reorder<2>(s, order);
   return s;
 }
 
 template <int Dim>
-RhsCost measure_rhs(SceneSetup<Dim>& s, const std::string& formulation, const std::string& search, double seconds,
+RhsCost measure_rhs(BenchSetup<Dim>& s, const std::string& formulation, const std::string& search, double seconds,
                     bool parts) {
-  auto sys = make_system(s, SystemChoices{formulation, "cubic-spline", search, 0.0});
+  auto sys = make_system(s, SystemChoices{formulation, "cubic-spline", search, 0.0}, s.params);
   std::vector<double> y(static_cast<std::size_t>(sys->size())), f(y.size());
   load_initial_state(s, sys->layout(), y.data());
   const ConstStateView<Dim> yv(sys->layout(), y.data());
@@ -73,9 +75,9 @@ RhsCost measure_rhs(SceneSetup<Dim>& s, const std::string& formulation, const st
 struct StopRun {};
 
 template <int Dim>
-RunCost measure_run(SceneSetup<Dim>& s, const std::string& formulation, const std::string& search, long steps,
+RunCost measure_run(BenchSetup<Dim>& s, const std::string& formulation, const std::string& search, long steps,
                     bool count_pairs) {
-  auto sys = make_system(s, SystemChoices{formulation, "cubic-spline", search, 0.1});
+  auto sys = make_system(s, SystemChoices{formulation, "cubic-spline", search, 0.1}, s.params);
   SundialsContext ctx;
   SerialVector y(sys->size(), ctx);
   load_initial_state(s, sys->layout(), y.data());
@@ -149,13 +151,13 @@ double loglog_slope(const std::vector<double>& x, const std::vector<double>& y) 
 // The benchmark's scenes are the paper's 2-D ones; the measures are dimension-free.
 template void reorder<2>(SceneSetup<2>&, const std::string&);
 template void reorder<3>(SceneSetup<3>&, const std::string&);
-template RhsCost measure_rhs<2>(SceneSetup<2>&, const std::string&, const std::string&, double, bool);
-template RhsCost measure_rhs<3>(SceneSetup<3>&, const std::string&, const std::string&, double, bool);
-template RunCost measure_run<2>(SceneSetup<2>&, const std::string&, const std::string&, long, bool);
-template RunCost measure_run<3>(SceneSetup<3>&, const std::string&, const std::string&, long, bool);
+template RhsCost measure_rhs<2>(BenchSetup<2>&, const std::string&, const std::string&, double, bool);
+template RhsCost measure_rhs<3>(BenchSetup<3>&, const std::string&, const std::string&, double, bool);
+template RunCost measure_run<2>(BenchSetup<2>&, const std::string&, const std::string&, long, bool);
+template RunCost measure_run<3>(BenchSetup<3>&, const std::string&, const std::string&, long, bool);
 
 int memory_probe(const std::string& scene, const std::string& formulation, long n) {
-  SceneSetup<2> s = make_setup(scene, n, formulation, "input");
+  BenchSetup<2> s = make_setup(scene, n, formulation, "input");
   if (std::getenv("MOLSPH_BENCH_MEMORY_DETAIL") != nullptr) fmt::print(stderr, "after set-up VmHWM {} kB\n", vm_hwm_kb());
   const RunCost r = measure_run(s, formulation, "cell-list", 3, false);
   fmt::print("{} {}\n", vm_hwm_kb(), r.particles);

@@ -16,9 +16,15 @@ namespace molsph::bench {
 template <int Dim>
 void reorder(SceneSetup<Dim>& s, const std::string& order);
 
+/// A scene's set-up with the parameters it was built from (the formulation reads its own).
+template <int Dim>
+struct BenchSetup : SceneSetup<Dim> {
+  ParameterSet params;
+};
+
 /// The scene at about `particles` fluid particles: the drop's ring layout, or the dam break's
 /// 1 m x 2 m column at dx = 1 / round(sqrt(N / 2)) (2 m^2 fluid particles for m columns).
-SceneSetup<2> make_setup(const std::string& scene_name, long particles, const std::string& formulation,
+BenchSetup<2> make_setup(const std::string& scene_name, long particles, const std::string& formulation,
                       const std::string& order);
 
 /// One evaluation's parts with a fresh search (skin 0).
@@ -37,10 +43,10 @@ struct RunCost {
 };
 
 template <int Dim>
-RhsCost measure_rhs(SceneSetup<Dim>& s, const std::string& formulation, const std::string& search, double seconds,
+RhsCost measure_rhs(BenchSetup<Dim>& s, const std::string& formulation, const std::string& search, double seconds,
                     bool parts = true);
 template <int Dim>
-RunCost measure_run(SceneSetup<Dim>& s, const std::string& formulation, const std::string& search, long steps,
+RunCost measure_run(BenchSetup<Dim>& s, const std::string& formulation, const std::string& search, long steps,
                     bool count_pairs = true);
 
 /// Steps timed at N particles (enough to amortise list rebuilds at small N, few at 1e6).

@@ -70,10 +70,10 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
   const auto final_path = o.output / "final.csv";
   const auto checkpoint_path = o.output / "checkpoint";
 
-  SceneSetup<D> setup = build_scene(scene, params);  // refuses invalid geometry before any output exists
+  SceneSetup<D> setup = scene.build(params);  // refuses invalid geometry before any output exists
   const std::vector<long> ids = order_particles(setup, params);  // ids[k]: scene's number of particle k
   const long n = setup.model->particles();
-  const std::unique_ptr<SphSystem<D>> composed = make_system(setup, choices);
+  const std::unique_ptr<SphSystem<D>> composed = make_system(setup, choices, params);
   SphSystem<D>& system = *composed;
 
   SundialsContext ctx;

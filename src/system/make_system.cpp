@@ -25,17 +25,11 @@ ParameterSet scene_parameters(const Scene& scene, const std::string& formulation
 }
 
 template <int Dim>
-SceneSetup<Dim> build_scene(const SceneOf<Dim>& scene, const ParameterSet& parameters) {
-  SceneSetup<Dim> s = scene.build(parameters);
-  apply_formulation_parameters(parameters, *s.model);
-  return s;
-}
-
-template <int Dim>
-std::unique_ptr<SphSystem<Dim>> make_system(SceneSetup<Dim>& setup, const SystemChoices& choices) {
+std::unique_ptr<SphSystem<Dim>> make_system(SceneSetup<Dim>& setup, const SystemChoices& choices,
+                                            const ParameterSet& parameters) {
   const double support = 2.0 * setup.model->h;
   auto system = std::make_unique<SphSystem<Dim>>(
-      setup.model, make_formulation<Dim>(choices.formulation, choices.kernel, *setup.model),
+      setup.model, make_formulation<Dim>(choices.formulation, choices.kernel, *setup.model, parameters),
       make_neighbour_search<Dim>(choices.neighbour_search), support, choices.neighbour_skin * support);
   for (auto& f : setup.forces) system->add_body_force(std::move(f));
   setup.forces.clear();
@@ -50,10 +44,8 @@ void load_initial_state(const SceneSetup<Dim>& setup, const StateLayout<Dim>& la
   s.rho = setup.rho;
 }
 
-template SceneSetup<2> build_scene<2>(const SceneOf<2>&, const ParameterSet&);
-template SceneSetup<3> build_scene<3>(const SceneOf<3>&, const ParameterSet&);
-template std::unique_ptr<SphSystem<2>> make_system<2>(SceneSetup<2>&, const SystemChoices&);
-template std::unique_ptr<SphSystem<3>> make_system<3>(SceneSetup<3>&, const SystemChoices&);
+template std::unique_ptr<SphSystem<2>> make_system<2>(SceneSetup<2>&, const SystemChoices&, const ParameterSet&);
+template std::unique_ptr<SphSystem<3>> make_system<3>(SceneSetup<3>&, const SystemChoices&, const ParameterSet&);
 template void load_initial_state<2>(const SceneSetup<2>&, const StateLayout<2>&, double*);
 template void load_initial_state<3>(const SceneSetup<3>&, const StateLayout<3>&, double*);
 

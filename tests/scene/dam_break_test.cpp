@@ -18,9 +18,9 @@
 #include "molsph/formulation/registry.hpp"
 #include "molsph/neighbour/registry.hpp"
 #include "molsph/physics/gravity.hpp"
-#include "molsph/physics/lennard_jones_wall.hpp"
 #include "molsph/scene/dam_break.hpp"
 #include "molsph/scene/elliptical_drop.hpp"
+#include "molsph/wall/lennard_jones_wall.hpp"
 #include "molsph/system/make_system.hpp"
 #include "../support/run_outputs.hpp"
 
@@ -265,7 +265,7 @@ BOOST_AUTO_TEST_CASE(a_particle_outside_the_tank_stops_the_run) {
     ParameterSet p = params_for(scene, {"dx=0.1", stop ? "wall_failure=stop" : "wall_failure=count"});
     SceneSetup<2> s = scene.build(p);
     BOOST_TEST((s.model->containment != nullptr) == stop);
-    const auto system = make_system(s, SystemChoices{"standard", "cubic-spline", "cell-list", 0.1});
+    const auto system = make_system(s, SystemChoices{"standard", "cubic-spline", "cell-list", 0.1}, p);
     SphSystem<2>& sys = *system;
     std::vector<double> y(static_cast<std::size_t>(sys.size()));
     StateView<2> v(sys.layout(), y.data());

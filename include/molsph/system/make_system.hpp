@@ -3,9 +3,10 @@
 // here, so the system they measure is the system a run integrates.
 //
 //   scene_parameters(scene, formulation, assignments)   every --set key, declared once and resolved
-//   build_scene(scene, parameters)                      particles, model, body forces, diagnostics
+//   scene.build(parameters)                             particles, model, body forces, diagnostics
 //   [order_particles(setup, parameters)]                optional renumbering (scene/particle_order.hpp)
-//   make_system(setup, choices)                         formulation + neighbour search + body forces
+//   make_system(setup, choices, parameters)             formulation (its terms' constants from the
+//                                                       parameters) + neighbour search + body forces
 //   load_initial_state(setup, layout, y)                the scene's state into the state vector
 //
 // Each is instantiated for 2-D and 3-D (src/system/make_system.cpp). The steps are separate because the benchmark renumbers particles its own way (a random
@@ -40,15 +41,13 @@ void require_known_choices(const SystemChoices& choices);
 ParameterSet scene_parameters(const Scene& scene, const std::string& formulation,
                               const std::vector<std::string>& assignments = {});
 
-/// The scene built from resolved parameters, with the formulation's constants in its model.
+/// The system of `setup`: the chosen formulation and kernel with its terms' constants from
+/// `parameters` (resolved by scene_parameters), the neighbour search with its Verlet skin, and
+/// the scene's body forces (moved out of `setup`). Throws InputError for an unknown kernel or
+/// search.
 template <int Dim>
-SceneSetup<Dim> build_scene(const SceneOf<Dim>& scene, const ParameterSet& parameters);
-
-/// The system of `setup`: the chosen formulation and kernel, the neighbour search with its
-/// Verlet skin, and the scene's body forces (moved out of `setup`). Throws InputError for an
-/// unknown kernel or search.
-template <int Dim>
-std::unique_ptr<SphSystem<Dim>> make_system(SceneSetup<Dim>& setup, const SystemChoices& choices);
+std::unique_ptr<SphSystem<Dim>> make_system(SceneSetup<Dim>& setup, const SystemChoices& choices,
+                                            const ParameterSet& parameters);
 
 /// Copies the scene's initial velocity, position and density into the state array y.
 template <int Dim>
