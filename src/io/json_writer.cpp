@@ -5,6 +5,25 @@
 #include <fmt/format.h>
 
 namespace molsph {
+namespace {
+
+/// A value rendered at indent 0, moved to `indent`: every line after its first gains that many
+/// spaces. Only structure has raw newlines (quote() escapes them in strings), so this is exact.
+std::string indented(const std::string& rendered, int indent) {
+  std::string out;
+  out.reserve(rendered.size());
+  for (const char c : rendered) {
+    out += c;
+    if (c == '\n') out.append(static_cast<std::size_t>(indent), ' ');
+  }
+  return out;
+}
+
+std::string shortest(double value) {
+  return std::isfinite(value) ? fmt::format("{}", value) : std::string("null");
+}
+
+}  // namespace
 
 std::size_t utf8_sequence_length(const std::string& s, std::size_t k) {
   const auto b = [&](std::size_t i) { return static_cast<unsigned char>(s[i]); };
@@ -64,8 +83,20 @@ JsonObject& JsonObject::add(const std::string& key, bool value) {
   items_.emplace_back(key, value ? "true" : "false");
   return *this;
 }
+JsonObject& JsonObject::add_shortest(const std::string& key, double value) {
+  items_.emplace_back(key, shortest(value));
+  return *this;
+}
+JsonObject& JsonObject::add_null(const std::string& key) {
+  items_.emplace_back(key, "null");
+  return *this;
+}
 JsonObject& JsonObject::add_object(const std::string& key, const JsonObject& value) {
-  items_.emplace_back(key, value.str(2));
+  items_.emplace_back(key, value.str());
+  return *this;
+}
+JsonObject& JsonObject::add_array(const std::string& key, const JsonArray& value) {
+  items_.emplace_back(key, value.str());
   return *this;
 }
 
@@ -73,10 +104,34 @@ std::string JsonObject::str(int indent) const {
   const std::string pad(static_cast<std::size_t>(indent) + 2, ' ');
   std::string out = "{\n";
   for (std::size_t k = 0; k < items_.size(); ++k) {
-    out += pad + quote(items_[k].first) + ": " + items_[k].second;
+    out += pad + quote(items_[k].first) + ": " + indented(items_[k].second, indent + 2);
     out += k + 1 < items_.size() ? ",\n" : "\n";
   }
   return out + std::string(static_cast<std::size_t>(indent), ' ') + "}";
+}
+
+JsonArray& JsonArray::push(const std::string& value) {
+  items_.push_back(JsonObject::quote(value));
+  return *this;
+}
+JsonArray& JsonArray::push_shortest(double value) {
+  items_.push_back(shortest(value));
+  return *this;
+}
+JsonArray& JsonArray::push(const JsonObject& value) {
+  items_.push_back(value.str());
+  return *this;
+}
+
+std::string JsonArray::str(int indent) const {
+  if (items_.empty()) return "[]";
+  const std::string pad(static_cast<std::size_t>(indent) + 2, ' ');
+  std::string out = "[\n";
+  for (std::size_t k = 0; k < items_.size(); ++k) {
+    out += pad + indented(items_[k], indent + 2);
+    out += k + 1 < items_.size() ? ",\n" : "\n";
+  }
+  return out + std::string(static_cast<std::size_t>(indent), ' ') + "]";
 }
 
 }  // namespace molsph
