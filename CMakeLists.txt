@@ -64,7 +64,7 @@ target_compile_definitions(molsph_core PUBLIC
   MOLSPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   $<$<BOOL:${MOLSPH_OPENMP}>:MOLSPH_HAVE_OPENMP>)
 
-add_executable(molsph src/app/main.cpp)
+add_executable(molsph src/app/main.cpp src/app/listing.cpp)
 target_link_libraries(molsph PRIVATE molsph_core molsph_warnings)
 
 add_executable(molsph_benchmark experiments/benchmark/benchmark.cpp)

@@ -23,12 +23,13 @@
 #include "molsph/core/error.hpp"
 #include "molsph/driver/run.hpp"
 #include "molsph/driver/run_options.hpp"
-#include "molsph/formulation/registry.hpp"
 #include "molsph/integrator/registry.hpp"
 #include "molsph/io/config_file.hpp"
 #include "molsph/core/parameter_set.hpp"
 #include "molsph/kernel/registry.hpp"
+#include "molsph/neighbour/registry.hpp"
 #include "molsph/scene/scene.hpp"
+#include "listing.hpp"
 
 namespace {
 
@@ -37,7 +38,9 @@ using namespace molsph;
 constexpr const char* kUsage = R"(molsph - SPH for free-surface flows by the method of lines (Mosqueira et al. 2002)
 
 usage:
-  molsph list                      scenes, formulations, integrators, kernels
+  molsph list [--json]             scenes (with their --set keys in the JSON), formulations,
+                                   integrators, kernels and neighbour searches; --json: as one
+                                   JSON object, for scripts
   molsph run SCENE [options]       run a scene
   molsph run SCENE --help          the scene's --set keys with defaults and meaning
   molsph resume DIR [--quiet] [--max-wall-seconds S]
@@ -47,7 +50,7 @@ usage:
 run options:
   --formulation NAME     spatial discretisation (default standard)
   --integrator NAME      time integrator (default modified-euler)
-  --kernel NAME          cubic-spline (default) or wendland-c2
+  --kernel NAME          {kernels}
   --dt DT                fixed time step, s
   --cfl C                fixed-step methods: dt = C * min(h/(c+|v|), sqrt(h/|a|)) (default 0.3)
   --rtol R               adaptive error control (tables with an embedding, cvode-adams; default 1e-6)
@@ -66,7 +69,7 @@ run options:
   --config FILE          TOML file (regular, at most 1 MiB): top-level KEY = VALUE as --set, a [run] table with the options
                          above (scene, formulation, integrator, dt, t_end, ...); flags override it.
                          Every run writes DIR/config.toml, which reruns it exactly.
-  --neighbours NAME      cell-list (default), nanoflann or brute-force
+  --neighbours NAME      {searches}
   --skin S               Verlet-list skin as a fraction of the support 2h (default 0.1; 0: search every evaluation)
   --threads N            OpenMP threads for the right-hand side, 1-1024 (default 1); more than
                          the machine's hardware threads are capped to those, with a note
@@ -154,20 +157,36 @@ std::vector<std::string> expand_config(const std::vector<std::string>& args) {
   return out;
 }
 
-void print_list() {
-  fmt::print("scenes:\n");
-  for (const auto& s : scenes()) fmt::print("  {:<20} {}\n", s->name(), s->description());
-  fmt::print("\nformulations:\n");
-  for (const auto& f : formulations()) fmt::print("  {:<20} {:<10} {}\n", f.name, f.equations, f.description);
-  fmt::print("\nintegrators:                order  embedded  steps           evaluations/step  description\n");
-  for (const auto& i : integrators())
-    fmt::print("  {:<24} {:>5}  {:>8}  {:<14}  {:<16}  {}\n", i.name, i.order,
-               i.embedded_order ? fmt::format("{}", i.embedded_order) : std::string("-"),
-               i.fixed_step && i.adaptive ? "fixed/adaptive" : i.adaptive ? "adaptive" : "fixed", i.evaluations,
-               i.description);
-  fmt::print("\nkernels:\n");
-  for (const auto& k : kernel_names()) fmt::print("  {}\n", k);
-  fmt::print("\nneighbour searches:\n  cell-list\n  nanoflann\n  brute-force\n");
+/// "a (default), b or c": the registry's names, the default marked.
+std::string choices_text(const std::vector<std::string>& names, const std::string& default_name) {
+  std::string out;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (k > 0) out += k + 1 < names.size() ? ", " : " or ";
+    out += names[k] + (names[k] == default_name ? " (default)" : "");
+  }
+  return out;
+}
+
+/// The usage text, with the kernels and neighbour searches of their registries.
+std::string usage() {
+  const RunOptions defaults;
+  return fmt::format(kUsage, fmt::arg("kernels", choices_text(kernel_names(), defaults.kernel)),
+                     fmt::arg("searches", choices_text(neighbour_search_names(), defaults.neighbour_search)));
+}
+
+/// `list [--json]`.
+int list_command(const std::vector<std::string>& args) {
+  bool json = false;
+  for (std::size_t k = 1; k < args.size(); ++k) {
+    if (args[k] == "--json") json = true;
+    else if (args[k] == "--help" || args[k] == "-h") {
+      fmt::print("{}", usage());
+      return 0;
+    } else
+      throw InputError(fmt::format("unknown option '{}' for list (usage: molsph list [--json])", args[k]));
+  }
+  fmt::print("{}", json ? list_json() : list_text());
+  return 0;
 }
 
 /// The run's last lines. The run's outcome is in its files and exit status: a reader that has
@@ -194,7 +213,7 @@ int run_command(const std::vector<std::string>& raw_args, const std::string& com
   const std::vector<std::string> args = expand_config(raw_args);
   if (args.size() < 2 || args[1].starts_with("-")) {
     if (args.size() >= 2 && (args[1] == "--help" || args[1] == "-h")) {
-      fmt::print("{}", kUsage);
+      fmt::print("{}", usage());
       return 0;
     }
     throw InputError("run needs a scene name (see 'molsph list')");
@@ -274,7 +293,7 @@ int resume_command(const std::vector<std::string>& args) {
     if (args[k] == "--quiet") quiet = true;
     else if (args[k] == "--max-wall-seconds") max_wall = positive(args[k], next_value(args, k));
     else if (args[k] == "--help" || args[k] == "-h") {
-      fmt::print("{}", kUsage);
+      fmt::print("{}", usage());
       return 0;
     } else if (!args[k].starts_with("-") && dir.empty()) dir = args[k];
     else
@@ -308,17 +327,14 @@ int main(int argc, char** argv) {
   for (const auto& a : args) command_line += " " + a;
   try {
     if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-      fmt::print("{}", kUsage);
+      fmt::print("{}", usage());
       return args.empty() ? 2 : 0;
     }
     if (args[0] == "--version") {
       fmt::print("molsph {} ({})\n", MOLSPH_VERSION, MOLSPH_GIT_COMMIT);
       return 0;
     }
-    if (args[0] == "list") {
-      print_list();
-      return 0;
-    }
+    if (args[0] == "list") return list_command(args);
     if (args[0] == "run") return run_command(args, command_line);
     if (args[0] == "resume") return resume_command(args);
     throw InputError(fmt::format("unknown command '{}' (use list, run or resume)", args[0]));

@@ -57,13 +57,12 @@ Drop make_drop(const std::string& kernel, long particles, double skin, unsigned 
   return d;
 }
 
-const char* kKernels[] = {"cubic-spline", "wendland-c2"};
 
 }  // namespace
 
 BOOST_AUTO_TEST_SUITE(standard_sph)
 
-BOOST_DATA_TEST_CASE(rhs_overwrites_every_entry_and_is_pure, bdata::make(kKernels), kernel) {
+BOOST_DATA_TEST_CASE(rhs_overwrites_every_entry_and_is_pure, bdata::make(kernel_names()), kernel) {
   Drop d = make_drop(kernel, 400, 0.1);
   std::vector<double> f1(d.y.size(), std::numeric_limits<double>::quiet_NaN()), f2(d.y.size(), 1e300);
   d.system->rhs(0.0, d.y.data(), f1.data());
@@ -92,7 +91,7 @@ BOOST_AUTO_TEST_CASE(neighbour_reuse_gives_the_same_bits) {
 // Pairwise antisymmetric central forces: sum_i m_i dv_i/dt = 0 and the torque
 // sum_i m_i (x_i x dv_i/dt + dx_i/dt x v_i) = 0 (the XSPH term is antisymmetric too). Round-off
 // relative to the sum of magnitudes is ~n_pairs * eps ~ 1e-12; 1e-11 bounds it.
-BOOST_DATA_TEST_CASE(conserves_linear_and_angular_momentum, bdata::make(kKernels), kernel) {
+BOOST_DATA_TEST_CASE(conserves_linear_and_angular_momentum, bdata::make(kernel_names()), kernel) {
   Drop d = make_drop(kernel, 1308, 0.1);
   std::vector<double> f(d.y.size());
   d.system->rhs(0.0, d.y.data(), f.data());

@@ -1,22 +1,28 @@
 // Kernel properties for every kernel and dimension: normalisation, compact support, symmetry,
-// zero-sum gradient on a lattice, and the gradient factor against a finite difference.
-#include <boost/mpl/list.hpp>
+// zero-sum gradient on a lattice, and the gradient factor against a finite difference. The cases
+// run over every kernel of the registry (kernel/registry.hpp), so a new kernel needs no edit here.
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
+#include <tuple>
 
-#include "molsph/kernel/cubic_spline.hpp"
-#include "molsph/kernel/wendland_c2.hpp"
+#include "molsph/kernel/registry.hpp"
 
 using namespace molsph;
 
-using Kernels2 = boost::mpl::list<CubicSpline<2>, WendlandC2<2>>;
-using Kernels3 = boost::mpl::list<CubicSpline<3>, WendlandC2<3>>;
+// The registry's kernels at one dimension, as the type list BOOST_AUTO_TEST_CASE_TEMPLATE takes
+// (declared only: used inside decltype).
+template <int Dim, template <int> class... K>
+std::tuple<K<Dim>...> instantiate(KernelList<K...>);
+
+using Kernels2 = decltype(instantiate<2>(Kernels{}));
+using Kernels3 = decltype(instantiate<3>(Kernels{}));
 
 BOOST_AUTO_TEST_SUITE(kernels)
 
-// Midpoint-rule quadrature of W over [-2h, 2h]^2 on a 400^2 grid: W is C^1 (cubic spline) or
-// C^2 (Wendland), so the quadrature error is O(d^2) ~ 1e-5 of the integral; 1e-4 bounds it.
+// Midpoint-rule quadrature of W over [-2h, 2h]^2 on a 400^2 grid: W is at least C^1 (cubic
+// spline; Wendland C2 and C4 are smoother), so the quadrature error is O(d^2) ~ 1e-5 of the
+// integral; 1e-4 bounds it.
 BOOST_AUTO_TEST_CASE_TEMPLATE(normalised_in_2d, K, Kernels2) {
   const double h = 0.37;
   const K kernel(h);
