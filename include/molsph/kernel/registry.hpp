@@ -13,6 +13,7 @@
 #include "molsph/core/error.hpp"
 #include "molsph/kernel/cubic_spline.hpp"
 #include "molsph/kernel/wendland_c2.hpp"
+#include "molsph/kernel/wendland_c4.hpp"
 
 namespace molsph {
 
@@ -21,7 +22,7 @@ template <template <int> class... K>
 struct KernelList {};
 
 /// Every kernel --kernel accepts; the first is the default.
-using Kernels = KernelList<CubicSpline, WendlandC2>;
+using Kernels = KernelList<CubicSpline, WendlandC2, WendlandC4>;
 
 inline const std::vector<std::string>& kernel_names() {
   static const std::vector<std::string> names = []<template <int> class... K>(KernelList<K...>) {
