@@ -14,27 +14,30 @@ spacings, to the scene's default end T = t sqrt(2 g / L) = 8, and writes under O
   performance.csv                     (full mode) the default case under `perf record`:
                                       particles, steps, wall time, share of neighbour search
 
-Every row carries the provenance of its run(s): git commit, full command line, core count and
-library versions, copied from summary.json.
+  crashes.txt                         defects only (see the end of main)
 
-usage: /usr/bin/python3 sweep.py [--quick] [--out DIR] [--molsph BINARY]
+Every row carries the provenance of its run(s): git commit, full command line, core count and
+library versions, copied from summary.json. The runs go through experiments/lib/molsphexp.py
+(binary: $MOLSPH, default build/release/molsph), as in the other sweeps.
+
+usage: /usr/bin/python3 sweep.py [--quick] [--out DIR] [--reuse]
   --quick   two coarse spacings (0.1, 0.05) and T = 4 only: a smoke test for CI (~1 min)
 """
 import argparse
 import csv
-import json
 import math
 import os
 import re
-import resource
 import shutil
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
+sys.path.insert(0, str(HERE.parent / "lib"))
+import molsphexp as mx  # noqa: E402
+
 # Martin and Moyce (1952), digitised (the header of the file cites it); a copy ships with the
 # experiment so that it runs in any clone, the shared/ original is preferred where present.
 DATA = next((p for p in (ROOT.parent / "shared" / "validation" / "martin_moyce_1952_surge_front.csv",
@@ -50,18 +53,6 @@ def read_data(path):
     rows = [line for line in open(path) if line.strip() and not line.startswith("#")]
     reader = csv.DictReader(rows)
     return [(float(r["T"]), float(r["Z"])) for r in reader]
-
-
-def formulations(molsph):
-    out = subprocess.run([molsph, "list"], capture_output=True, text=True, check=True).stdout
-    names, section = [], None
-    for line in out.splitlines():
-        if not line.startswith(" "):
-            section = line.split(":")[0].strip() if line.strip() else None
-            continue
-        if section == "formulations":
-            names.append(line.split()[0])
-    return names
 
 
 def provenance(summary):
@@ -83,47 +74,29 @@ def interpolate(ts, zs, t):
     return float("nan")
 
 
-def run_case(molsph, out, formulation, dx, t_end, prefix=(), settings=(), reuse=False):
-    """One run. A setting "KEY=VALUE" is passed as --set KEY=VALUE, "--flag=VALUE" as --flag VALUE.
-    reuse: keep a finished run whose summary.json records the same command line (the binary's
-    commit is checked too), instead of running it again."""
+def dam_break(out, formulation, dx, t_end, crashes, prefix=(), settings=(), reuse=False):
+    """One `molsph run dam-break` through mx.run, with its series read. A setting "KEY=VALUE" is
+    passed as --set KEY=VALUE, "--flag=VALUE" as --flag VALUE. reuse: see mx.run."""
     folder = out / "runs" / (f"{formulation}_dx{dx:g}" + "".join(f"_{s.lstrip('-')}" for s in settings))
-    cmd = [*prefix, molsph, "run", "dam-break", "--formulation", formulation, "--set", f"dx={dx:g}",
-           "--output", str(folder), "--vtk", "off", "--quiet"]
+    args = ["--formulation", formulation, "--set", f"dx={dx:g}"]
     for s in settings:
-        cmd += s.split("=", 1) if s.startswith("--") else ["--set", s]
+        args += s.split("=", 1) if s.startswith("--") else ["--set", s]
     if t_end is not None:
-        cmd += ["--t-end", f"{t_end:.17g}"]
+        args += ["--t-end", f"{t_end:.17g}"]
     # Output every Delta T = 0.05: the front is interpolated between outputs.
-    cmd += ["--output-every", f"{0.05 / SQRT_2G_OVER_L:.17g}"]
-    if reuse and (folder / "summary.json").exists():
-        old = json.load(open(folder / "summary.json"))
-        argv = " ".join(["molsph", *cmd[len(prefix) + 1:]])
-        version = subprocess.run([molsph, "--version"], capture_output=True, text=True).stdout
-        if old.get("command_line") == argv and old.get("git_commit", "?") in version and old.get("status") != "interrupted":
-            print(f"  {formulation:20s} dx={dx:<6g} {' '.join(settings):12s} reused ({old.get('status')})", flush=True)
-            return {"folder": folder, "summary": old, "series": read_series(folder / "series.csv"), "crashed": False,
-                    "returncode": 0 if old.get("status") == "ok" else 1,
-                    "seconds": float(old.get("wall_seconds", math.nan)), "cpu_seconds": math.nan}
-    if folder.exists():
-        shutil.rmtree(folder)
-    start = time.time()
-    cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    cpu1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    seconds = time.time() - start
-    # CPU time of the run (user + system): on a shared machine a better measure than wall time.
-    cpu = (cpu1.ru_utime - cpu0.ru_utime) + (cpu1.ru_stime - cpu0.ru_stime)
-    crashed = proc.returncode not in (0, 1) or not (folder / "summary.json").exists()
-    if crashed:
-        print(f"  {formulation} dx={dx:g}: CRASH (exit {proc.returncode}) {proc.stderr.strip()}", file=sys.stderr)
-    summary = json.load(open(folder / "summary.json")) if (folder / "summary.json").exists() else {}
+    args += ["--output-every", f"{0.05 / SQRT_2G_OVER_L:.17g}"]
+    res = mx.run("dam-break", folder, args, crashes, timeout=7200, prefix=prefix, reuse=reuse)
+    summary = res["summary"]
     series = read_series(folder / "series.csv") if (folder / "series.csv").exists() else []
+    crashed = res["rc"] not in (0, 1) or not summary
+    if crashed:
+        print(f"  {formulation} dx={dx:g}: CRASH (exit {res['rc']}) {res['message']}", file=sys.stderr)
+    done = "reused" if res["reused"] else f"{res['wall']:.1f} s"
     print(f"  {formulation:20s} dx={dx:<6g} {' '.join(settings):12s} {summary.get('status', 'crash'):9s} T reached "
           f"{float(summary.get('t_reached', 0.0)) * SQRT_2G_OVER_L:5.2f}, {summary.get('steps', 0)} steps, "
-          f"{seconds:.1f} s", flush=True)
-    return {"folder": folder, "summary": summary, "series": series, "crashed": crashed,
-            "returncode": proc.returncode, "seconds": seconds, "cpu_seconds": cpu}
+          f"{done}", flush=True)
+    return {"folder": folder, "summary": summary, "series": series, "crashed": crashed, "returncode": res["rc"],
+            "cpu_seconds": res["cpu"], "cmd": res["cmd"]}
 
 
 def perf_shares(perf_data):
@@ -164,21 +137,20 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--out", default=str(HERE / "out"))
-    ap.add_argument("--molsph", default=os.environ.get("MOLSPH", str(ROOT / "build" / "release" / "molsph")))
     ap.add_argument("--reuse", action="store_true",
                     help="keep finished runs with the same command line and binary commit (add cases cheaply)")
     args = ap.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "mode").write_text("quick\n" if args.quick else "full\n")
-    molsph = args.molsph
+    crashes = mx.Crashes(out / "crashes.txt")
     data = read_data(DATA)
     compared = [(T, Z) for T, Z in data if Z < TANK / L]  # before the front reaches the far wall
 
     spacings = [0.1, 0.05] if args.quick else [0.04, 0.02, 0.01]
     t_end = 4.0 / SQRT_2G_OVER_L if args.quick else None  # None: the scene's default, T = 8
     use_perf = not args.quick and shutil.which("perf") is not None
-    forms = formulations(molsph)
+    forms = mx.registry()["formulations"]
     print(f"formulations: {', '.join(forms)}; spacings: {spacings}; compared points: {len(compared)}")
 
     runs = {}
@@ -189,11 +161,11 @@ def main():
                 # The default case doubles as the performance measurement: sampled at 499 Hz in
                 # user space (perf's overhead at this rate is well under 1 %).
                 prefix = ("perf", "record", "-q", "-F", "499", "--all-user", "-o", str(out / "perf.data"), "--")
-            runs[(f, dx, "")] = run_case(molsph, out, f, dx, t_end, prefix, reuse=args.reuse and not prefix)
+            runs[(f, dx, "")] = dam_break(out, f, dx, t_end, crashes, prefix, reuse=args.reuse and not prefix)
     # Sensitivity of the front to the scene's choice alpha = 0.1: the default case at the paper's 0.01.
     if not args.quick:
-        runs[("standard", 0.02, "alpha=0.01")] = run_case(molsph, out, "standard", 0.02, t_end, (), ("alpha=0.01",),
-                                                          reuse=args.reuse)
+        runs[("standard", 0.02, "alpha=0.01")] = dam_break(out, "standard", 0.02, t_end, crashes, (), ("alpha=0.01",),
+                                                           reuse=args.reuse)
         # The corrected formulations at a step inside their stability limit: experiment 07 puts
         # modified Euler's largest stable CFL number on this scene at 0.19 (corrected) and 0.31
         # (standard-corrected), below the default 0.3 (paper/stability.md).
@@ -201,7 +173,8 @@ def main():
             if f == "standard":
                 continue
             for dx in (0.04, 0.02):
-                runs[(f, dx, "--cfl=0.1")] = run_case(molsph, out, f, dx, t_end, (), ("--cfl=0.1",), reuse=args.reuse)
+                runs[(f, dx, "--cfl=0.1")] = dam_break(out, f, dx, t_end, crashes, (), ("--cfl=0.1",),
+                                                       reuse=args.reuse)
 
     deviation, series_rows, stability, convergence = [], [], [], []
     for (f, dx, settings), r in runs.items():
@@ -288,15 +261,21 @@ def main():
     # through a wall or over it (the scene ends such a run as unstable at the step it happens,
     # naming the particle: wall_failure = stop, its default). An `unstable` run is a finding,
     # reported in stability.csv and paper/dam_break.md, not a defect.
-    defects = [s for s in stability if s["crashed"] or s["nonfinite_values_in_series"] or
+    # mx.run has recorded the crashes (and NaN in an ok run's outputs) in crashes.txt already;
+    # the scene-specific defects are added there with the run's command line.
+    cmds = [r["cmd"] for r in runs.values()]  # in the order of `stability`
+    defects = [(s, c) for s, c in zip(stability, cmds) if s["crashed"] or s["nonfinite_values_in_series"] or
                (s["status"] == "ok" and (s["max_penetrated"] or s["max_escaped"]))]
-    for s in defects:
+    for s, cmd in defects:
         print(f"DEFECT: {s['formulation']} dx={s['dx']}: {s}", file=sys.stderr)
+        if not s["crashed"]:
+            crashes.record(cmd, f"non-finite values in series.csv: {s['nonfinite_values_in_series']}, "
+                                f"penetrated {s['max_penetrated']:g}, escaped {s['max_escaped']:g}")
     for s in stability:
         if s["status"] != "ok":
             print(f"note: {s['formulation']} dx={s['dx']} {s['settings']}: {s['status']} at T = {s['T_reached']}: "
                   f"{s['message']}", file=sys.stderr)
-    return 1 if defects else 0
+    return 3 if defects or crashes.count else 0
 
 
 if __name__ == "__main__":

@@ -7,68 +7,53 @@
   OUT/runs.csv                  per run: status, message, T reached, largest runup, penetrated,
                                 escaped, steps, wall time, with provenance
   OUT/mode                      "quick" or "full"
+  OUT/crashes.txt               defects only (see the end of main)
 
-usage: /usr/bin/python3 sweep.py [--quick] [--out DIR] [--molsph BINARY]
+The runs go through experiments/lib/molsphexp.py (binary: $MOLSPH, default
+build/release/molsph), as in the other sweeps.
+
+usage: /usr/bin/python3 sweep.py [--quick] [--out DIR] [--reuse]
   --quick  dx = 0.05 and T = 6, for CI
 """
 import argparse
 import csv
-import json
 import math
 import os
-import shutil
-import subprocess
 import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-ROOT = HERE.parents[1]
+sys.path.insert(0, str(HERE.parent / "lib"))
+import molsphexp as mx  # noqa: E402
+
 SQRT_2G_OVER_L = math.sqrt(2.0 * 9.81 / 1.0)  # default g and L
 PROVENANCE = ["git_commit", "command_line", "molsph_version", "sundials_version", "eigen_version",
               "nanoflann_version", "fmt_version"]
-
-
-def formulations(molsph):
-    out = subprocess.run([molsph, "list"], capture_output=True, text=True, check=True).stdout
-    names, section = [], None
-    for line in out.splitlines():
-        if not line.startswith(" "):
-            section = line.split(":")[0].strip() if line.strip() else None
-            continue
-        if section == "formulations":
-            names.append(line.split()[0])
-    return names
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--out", default=str(HERE / "out"))
-    ap.add_argument("--molsph", default=os.environ.get("MOLSPH", str(ROOT / "build" / "release" / "molsph")))
-    ap.add_argument("--reuse", action="store_true", help="keep finished runs made by the same binary commit")
+    ap.add_argument("--reuse", action="store_true",
+                    help="keep finished runs with the same command line and binary commit")
     args = ap.parse_args()
     out = Path(args.out)
     (out / "runs").mkdir(parents=True, exist_ok=True)
-    forms = formulations(args.molsph)
+    forms = mx.registry()["formulations"]
+    crashes = mx.Crashes(out / "crashes.txt")
     (out / "mode").write_text("quick\n" if args.quick else "full\n")
 
     def one(f, folder, label, extra):
-        run = out / "runs" / folder
-        if args.reuse and (run / "summary.json").exists():
-            old = json.load(open(run / "summary.json"))
-            version = subprocess.run([args.molsph, "--version"], capture_output=True, text=True).stdout
-            if old.get("git_commit", "?") in version and old.get("status") != "interrupted":
-                print(f"  {label:20s} reused ({old.get('status')})", flush=True)
-                return row_of(f, folder, label, old, 0 if old.get("status") == "ok" else 1)
-        if run.exists():
-            shutil.rmtree(run)
-        cmd = [args.molsph, "run", "dam-break-slope", "--formulation", f, "--output", str(run), "--quiet",
-               "--output-every", f"{0.1 / SQRT_2G_OVER_L:.17g}", *extra]
+        extra = ["--formulation", f, "--output-every", f"{0.1 / SQRT_2G_OVER_L:.17g}", *extra]
         if args.quick:
-            cmd += ["--set", "dx=0.05", "--t-end", f"{6.0 / SQRT_2G_OVER_L:.17g}"]
-        proc = subprocess.run(cmd, capture_output=True, text=True)
-        summary = json.load(open(run / "summary.json")) if (run / "summary.json").exists() else {}
-        return row_of(f, folder, label, summary, proc.returncode)
+            extra += ["--set", "dx=0.05", "--t-end", f"{6.0 / SQRT_2G_OVER_L:.17g}"]
+        # ParaView output on: plot.py draws the figure from the .vtp files.
+        res = mx.run("dam-break-slope", out / "runs" / folder, extra, crashes, timeout=7200, vtk=True,
+                     reuse=args.reuse)
+        if res["reused"]:
+            print(f"  {label:20s} reused ({res['status']})", flush=True)
+        return row_of(f, folder, label, res["summary"], res["rc"]), res["cmd"]
 
     def row_of(f, folder, label, summary, returncode):
         run = out / "runs" / folder
@@ -90,13 +75,14 @@ def main():
               f"penetrated {row['max_penetrated']:.0f}, escaped {row['max_escaped']:.0f}", flush=True)
         return row
 
-    rows = [one(f, f, f, []) for f in forms]
+    done = [one(f, f, f, []) for f in forms]
     if not args.quick:
         # The corrected formulations also at a step inside their stability limit on this scene
         # (modified Euler's largest stable CFL number on the dam break: 0.19 corrected, 0.31
         # standard-corrected; paper/stability.md), so that the figure shows their flow, not
         # only their failure at the default step.
-        rows += [one(f, f"{f}_cfl0.1", f"{f}, CFL 0.1", ["--cfl", "0.1"]) for f in forms if f != "standard"]
+        done += [one(f, f"{f}_cfl0.1", f"{f}, CFL 0.1", ["--cfl", "0.1"]) for f in forms if f != "standard"]
+    rows = [r for r, _ in done]
     with open(out / "runs.csv", "w", newline="") as fcsv:
         w = csv.DictWriter(fcsv, fieldnames=list(rows[0].keys()))
         w.writeheader()
@@ -110,9 +96,15 @@ def main():
     for r in rows:
         if r["status"] != "ok":
             print(f"note: {r['label']}: {r['status']}: {r.get('message', '')}", file=sys.stderr)
+    # mx.run has recorded crashes (and NaN in an ok run's outputs) in crashes.txt; the
+    # scene-specific defects are added there with the run's command line.
+    cmds = {r["folder"]: cmd for r, cmd in done}
     for r in bad:
         print(f"DEFECT: {r}", file=sys.stderr)
-    return 1 if bad else 0
+        if r["exit_code"] in (0, 1):
+            crashes.record(cmds[r["folder"]], f"non-finite values in series.csv: {r['nonfinite_values_in_series']}, "
+                                              f"penetrated {r['max_penetrated']:g}, escaped {r['max_escaped']:g}")
+    return 3 if bad or crashes.count else 0
 
 
 if __name__ == "__main__":

@@ -16,6 +16,7 @@ import hashlib
 import json
 import math
 import os
+import resource
 import shlex
 import shutil
 import subprocess
@@ -32,9 +33,8 @@ PROVENANCE_COLUMNS = [
     "sundials_version", "eigen_version", "nanoflann_version", "fmt_version",
 ]
 
-
-def molsph_binary() -> str:
-    return os.environ.get("MOLSPH", str(ROOT / "build" / "release" / "molsph"))
+# the binary, and the registry from `molsph list --json` (molsph_listing.py)
+from molsph_listing import listing, molsph_binary, registry, stages  # noqa: E402,F401 (re-exported)
 
 
 def _git(*args: str) -> str:
@@ -74,56 +74,6 @@ def static_provenance() -> dict:
         _STATIC = {"repo_head": head + ("-dirty" if dirty and dirty != "unknown" else ""),
                    "nproc": len(os.sched_getaffinity(0))}  # what `nproc` prints
     return {**_STATIC, "molsph_sha256": binary_sha()}
-
-
-# --------------------------------------------------------------------------------------------
-# the registry, from `molsph list`
-
-def registry() -> dict:
-    """Scenes, formulations and integrators as `molsph list` prints them.
-
-    Integrators: name -> {order, embedded, steps ('fixed', 'adaptive', 'fixed/adaptive'),
-    evaluations, description, fixed (bool), adaptive (bool), alias_of}. `alias_of` names the
-    plain table an `arkstep-NAME` entry duplicates: molsph already runs the tables that
-    SUNDIALS 6.4's ERKStep misreads as FSAL through ARKStep, so for those `NAME` and
-    `arkstep-NAME` are the same code path (the experiments check this bit for bit once).
-    """
-    out = subprocess.run([molsph_binary(), "list"], capture_output=True, text=True, check=True).stdout
-    section, reg = None, {"scenes": [], "formulations": [], "integrators": {}}
-    for line in out.splitlines():
-        if not line.strip():
-            section = None
-            continue
-        if not line.startswith(" "):
-            head = line.split(":")[0].strip()
-            section = {"scenes": "scenes", "formulations": "formulations",
-                       "integrators": "integrators"}.get(head)
-            continue
-        tok = line.split()
-        if section in ("scenes", "formulations"):
-            reg[section].append(tok[0])
-        elif section == "integrators":
-            name, order, embedded, steps = tok[0], int(tok[1]), tok[2], tok[3]
-            rest = line.split(steps, 1)[1].strip()
-            reg["integrators"][name] = {
-                "order": order, "embedded": None if embedded == "-" else int(embedded),
-                "steps": steps, "description": rest, "fixed": "fixed" in steps,
-                "adaptive": "adaptive" in steps, "alias_of": None,
-                "misread": "misreads it as FSAL" in rest}
-    ints = reg["integrators"]
-    for name, info in ints.items():
-        if name.startswith("arkstep-") and ints.get(name[8:], {}).get("misread"):
-            info["alias_of"] = name[8:]
-    return reg
-
-
-def stages(info: dict) -> int:
-    """Evaluations per step from the list's column ('7 (6 with FSAL)' -> 7; '~1-2' -> 1)."""
-    text = info["description"].split()[0] if info["description"] else "1"
-    try:
-        return int(text)
-    except ValueError:
-        return 1
 
 
 # --------------------------------------------------------------------------------------------
@@ -183,19 +133,31 @@ def output_defect(outdir: Path) -> tuple[str, str]:
 
 
 def run(scene: str, outdir: Path, args: list[str], crashes: Crashes | None = None,
-        timeout: float = 900.0) -> dict:
+        timeout: float = 900.0, vtk: bool = False, prefix: tuple = (), reuse: bool = False) -> dict:
     """Runs `molsph run SCENE --output OUTDIR --quiet --vtk off ARGS` and reads the result.
+
+    vtk: ParaView output on (`--vtk on`) instead. prefix: a command the run goes under (e.g.
+    `perf record -o FILE --`). reuse: keep a finished run in OUTDIR whose summary.json records
+    the same command line and the binary's commit, instead of running it again.
 
     Returns a dict with rc, status ('ok', 'unstable', 'error', 'bad-input', 'crash', 'timeout'),
     message, summary (the parsed summary.json or {}), cmd (the exact command line), wall (our
-    own clock) and defect (a reason string or '').
+    own clock), cpu (user + system seconds of the run; NaN when reused) and defect (a reason
+    string or '').
     """
     outdir = Path(outdir)
+    cmd = [*prefix, molsph_binary(), "run", scene, "--output", str(outdir), "--quiet", "--vtk",
+           "on" if vtk else "off", *args]
+    cmd_text = shlex.join(cmd)
+    if reuse and (old := _reusable(outdir, cmd[len(prefix) + 1:])):
+        return {"rc": EXIT_OK if old.get("status") == "ok" else EXIT_FAILED, "status": old.get("status", "?"),
+                "message": old.get("message", ""), "summary": old, "cmd": cmd_text,
+                "wall": float(old.get("wall_seconds", math.nan)), "cpu": math.nan, "defect": "", "dir": outdir,
+                "reused": True}
     if outdir.exists():
         shutil.rmtree(outdir)
     outdir.parent.mkdir(parents=True, exist_ok=True)
-    cmd = [molsph_binary(), "run", scene, "--output", str(outdir), "--quiet", "--vtk", "off", *args]
-    cmd_text = shlex.join(cmd)
+    cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     for attempt in range(60):  # someone may be relinking the binary (EACCES / ETXTBSY): wait
         t0 = time.perf_counter()
         try:
@@ -212,6 +174,9 @@ def run(scene: str, outdir: Path, args: list[str], crashes: Crashes | None = Non
             print(f"molsphexp: cannot start the binary ({exc}); retrying in 10 s", flush=True)
             time.sleep(10)
     wall = time.perf_counter() - t0
+    cpu1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    # CPU time of the run (user + system): on a shared machine a steadier measure than wall time.
+    cpu = (cpu1.ru_utime - cpu0.ru_utime) + (cpu1.ru_stime - cpu0.ru_stime)
     summary_path = outdir / "summary.json"
     summary = {}
     defect = note = ""
@@ -241,7 +206,19 @@ def run(scene: str, outdir: Path, args: list[str], crashes: Crashes | None = Non
         crashes.note(cmd_text, note)
     message = summary.get("message") or (stderr.splitlines()[-1] if stderr else "")
     return {"rc": rc, "status": status, "message": message, "summary": summary, "cmd": cmd_text,
-            "wall": wall, "defect": defect, "dir": outdir}
+            "wall": wall, "cpu": cpu, "defect": defect, "dir": outdir, "reused": False}
+
+
+def _reusable(outdir: Path, argv: list[str]) -> dict | None:
+    """The summary of a finished run in outdir made by this binary's commit with these
+    arguments (summary.json's command_line is the argv as typed, after the program name), or None."""
+    try:
+        old = json.loads((outdir / "summary.json").read_text())
+    except (OSError, json.JSONDecodeError):
+        return None
+    version = subprocess.run([molsph_binary(), "--version"], capture_output=True, text=True).stdout
+    same = old.get("command_line") == " ".join(["molsph", *argv]) and old.get("git_commit", "?") in version
+    return old if same and old.get("status") not in (None, "interrupted") else None
 
 
 def provenance(res: dict) -> dict:

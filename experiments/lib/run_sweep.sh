@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The common driver of the sweep experiments (01, 04-07): runs EXPERIMENT_DIR/sweep.py (molsph
+# The common driver of the sweep experiments (01-07): runs EXPERIMENT_DIR/sweep.py (molsph
 # one process at a time), then EXPERIMENT_DIR/plot.py. Called by each experiment's run.sh as
 #   bash experiments/lib/run_sweep.sh EXPERIMENT_DIR [--quick]
 here=$(cd "$1" && pwd)
