@@ -1,8 +1,8 @@
 // Wendland C4 kernel (Wendland 1995) with support radius 2h, the convention of the cubic spline
 // and Wendland C2 here, so that it is a drop-in alternative at the same h. With q = r/h and
 // H = 2h, Dehnen and Aly (2012, MNRAS 425, 1068, table 1) give W = C/H^d (1 - q/2)^6
-// (1 + 6 (q/2) + 35/3 (q/2)^2) with C = 9/pi in 2-D and 495/(32 pi) in 3-D. Smoother than C2 and
-// with a positive Fourier transform: no pairing instability, at more neighbours per particle.
+// (1 + 6 (q/2) + 35/3 (q/2)^2) with C = 9/pi in 2-D and 495/(32 pi) in 3-D. Smoother than C2;
+// like it, a positive Fourier transform: no pairing instability (Dehnen and Aly 2012).
 #pragma once
 
 #include <numbers>
