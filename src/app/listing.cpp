@@ -4,13 +4,12 @@
 
 #include "molsph/core/parameter_set.hpp"
 #include "molsph/driver/run.hpp"
-#include "molsph/driver/runaway_guard.hpp"
+#include "molsph/driver/run_parameters.hpp"
 #include "molsph/formulation/registry.hpp"
 #include "molsph/integrator/registry.hpp"
 #include "molsph/io/json_writer.hpp"
 #include "molsph/kernel/registry.hpp"
 #include "molsph/neighbour/registry.hpp"
-#include "molsph/scene/particle_order.hpp"
 #include "molsph/scene/scene.hpp"
 
 namespace molsph {
@@ -57,17 +56,14 @@ void push_keys(JsonArray& out, const ParameterSet& p, std::size_t from, std::siz
   for (std::size_t k = from; k < to; ++k) out.push(key_json(p.all()[k], origin));
 }
 
-/// A scene's keys in the order a run declares them (driver/run.cpp, resolve_parameters): the
-/// formulation's, the scene's (which may change the formulation's defaults), then the keys every
-/// scene has. The cli_test suite checks this against `molsph run SCENE --help`.
+/// A scene's keys as a run resolves them (driver/run_parameters.hpp): the formulation's, the
+/// scene's (which may change the formulation's defaults), then the keys every scene has.
 JsonArray scene_keys(const Scene& scene) {
-  ParameterSet p;
-  declare_formulation_parameters(kDefaultFormulation, p);
-  const std::size_t formulation_end = p.all().size();
-  scene.declare_parameters(p);
-  const std::size_t scene_end = p.all().size();
-  declare_particle_order(p);
-  declare_runaway_parameters(p);
+  const ParameterSet p = run_parameters(scene, kDefaultFormulation, {});
+  const std::size_t formulation_end = formulation_defaults(kDefaultFormulation).all().size();
+  ParameterSet own;
+  scene.declare_parameters(own);
+  const std::size_t scene_end = formulation_end + own.all().size();
   JsonArray keys;
   push_keys(keys, p, 0, formulation_end, "formulation");
   push_keys(keys, p, formulation_end, scene_end, "scene");

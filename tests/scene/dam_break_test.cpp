@@ -1,6 +1,7 @@
 // The dam-break scenes (paper sec. 7.2): geometry validation before any particle is made, the
 // wall layout, the hydrostatic start, composition of the body forces (only what a scene
-// declares), the diagnostics on hand-made states, and short runs through the driver.
+// declares) and the diagnostics on hand-made states; runs through the driver are in
+// dam_break_runs_test.cpp.
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
@@ -23,45 +24,12 @@
 #include "molsph/wall/lennard_jones_wall.hpp"
 #include "molsph/system/make_system.hpp"
 #include "../support/run_outputs.hpp"
+#include "dam_break_support.hpp"
 
 using namespace molsph;
 namespace fs = std::filesystem;
 
 using namespace molsph_test;
-
-namespace {
-
-/// Resolved parameters of a scene with the given assignments (standard formulation).
-ParameterSet params_for(const Scene& scene, const std::vector<std::string>& assignments) {
-  ParameterSet p;
-  declare_formulation_parameters("standard", p);
-  scene.declare_parameters(p);
-  for (const auto& a : assignments) p.set_assignment(a);
-  return p;
-}
-
-/// True when building the scene throws InputError whose message contains `needle`.
-bool refused(bool slope, const std::vector<std::string>& assignments, const std::string& needle) {
-  const DamBreakScene scene(slope);
-  try {
-    const ParameterSet p = params_for(scene, assignments);
-    (void)scene.build(p);
-  } catch (const InputError& e) {
-    const bool ok = std::string(e.what()).find(needle) != std::string::npos;
-    if (!ok) BOOST_TEST_MESSAGE("message was: " << e.what());
-    return ok;
-  }
-  return false;
-}
-
-long column_index(const std::vector<std::string>& header, const std::string& name) {
-  for (std::size_t k = 0; k < header.size(); ++k)
-    if (header[k] == name) return static_cast<long>(k);
-  BOOST_FAIL("series.csv lacks column " << name);
-  return -1;
-}
-
-}  // namespace
 
 BOOST_AUTO_TEST_SUITE(dam_break)
 
@@ -326,128 +294,6 @@ BOOST_AUTO_TEST_CASE(slope_diagnostics_on_a_hand_made_state) {
   BOOST_TEST(m[1] == std::max(s.x(0, 0), s.x(0, 2)) + 0.01, boost::test_tools::tolerance(1e-14));  // front
   BOOST_TEST(m[9] == 1.0);   // penetrated
   BOOST_TEST(m[10] == 0.0);  // escaped
-}
-
-// Through the driver, coarse (dx = 0.1: 200 particles) and short: the front advances, the column
-// falls, no particle leaves the tank, every value is finite.
-BOOST_AUTO_TEST_CASE(short_coarse_run_through_the_driver) {
-  for (bool slope : {false, true}) {
-    RunOptions o;
-    o.scene = slope ? "dam-break-slope" : "dam-break";
-    o.assignments = {"dx=0.1"};
-    o.t_end = 0.5;  // T = 2.2: the front is near x = 2.5
-    o.output_every = 0.05;
-    o.vtk = false;
-    o.quiet = true;
-    o.output = fs::temp_directory_path() / ("molsph_test_dam_break_" + o.scene);
-    fs::remove_all(o.output);
-    const RunResult r = run_simulation(o);
-    BOOST_TEST(r.status == "ok", r.message);
-    std::vector<std::string> h;
-    const auto rows = read_series(o.output / "series.csv", h);
-    BOOST_REQUIRE(rows.size() == 11u);
-    const auto Z = static_cast<std::size_t>(column_index(h, "Z")), eta = static_cast<std::size_t>(column_index(h, "eta")),
-               pen = static_cast<std::size_t>(column_index(h, "penetrated")),
-               esc = static_cast<std::size_t>(column_index(h, "escaped"));
-    BOOST_TEST(rows.front()[Z] == 1.0, boost::test_tools::tolerance(1e-12));
-    BOOST_TEST(rows.front()[eta] == 1.0, boost::test_tools::tolerance(1e-12));
-    BOOST_TEST(rows.back()[Z] > 2.0);
-    BOOST_TEST(rows.back()[eta] < 0.8);
-    for (const auto& row : rows) {
-      BOOST_TEST(row[pen] == 0.0);
-      BOOST_TEST(row[esc] == 0.0);
-      for (double v : row) BOOST_TEST(std::isfinite(v));
-    }
-  }
-}
-
-// The energy budget closes: without artificial viscosity and XSPH (alpha = 0, epsilon = 0) the
-// semi-discrete system conserves kinetic + potential + wall + internal energy except for the
-// continuity equation's rho_i / rho_j factor (eq. 23 with V_j = m_j / rho_j, not the exactly
-// conjugate form), an error at most of order max|rho / rho0 - 1| (0.6 %) times the energy
-// converted (KE = 0.52 E0 at t = 0.5 s): 3e-3 E0, the bound used. Measured: 3.9e-4 E0 at CFL 0.1
-// and 4.6e-4 at CFL 0.05, so the time step is not what limits it. A wrong sign or factor in any
-// of the four energies would show at the scale of the kinetic energy.
-BOOST_AUTO_TEST_CASE(energy_budget_closes_without_dissipation) {
-  RunOptions o;
-  o.scene = "dam-break";
-  o.assignments = {"dx=0.1", "alpha=0", "xsph_epsilon=0"};
-  o.step.cfl = 0.1;
-  o.t_end = 0.5;
-  o.output_every = 0.05;
-  o.vtk = false;
-  o.quiet = true;
-  o.output = fs::temp_directory_path() / "molsph_test_dam_break_energy";
-  fs::remove_all(o.output);
-  const RunResult r = run_simulation(o);
-  BOOST_TEST(r.status == "ok", r.message);
-  std::vector<std::string> h;
-  const auto rows = read_series(o.output / "series.csv", h);
-  const auto ke = static_cast<std::size_t>(column_index(h, "kinetic_energy")),
-             pe = static_cast<std::size_t>(column_index(h, "potential_energy")),
-             we = static_cast<std::size_t>(column_index(h, "wall_energy")),
-             ie = static_cast<std::size_t>(column_index(h, "internal_energy"));
-  auto total = [&](const std::vector<double>& row) { return row[ke] + row[pe] + row[we] + row[ie]; };
-  const double e0 = total(rows.front());
-  double drift = 0.0;
-  for (const auto& row : rows) drift = std::max(drift, std::abs(total(row) - e0));
-  BOOST_TEST_MESSAGE("energy drift " << drift / e0 << " of E0; kinetic energy at the end " << rows.back()[ke] / e0);
-  BOOST_TEST(rows.back()[ke] > 0.1 * e0);  // the budget is tested on a real conversion
-  BOOST_TEST(drift < 3e-3 * e0);
-}
-
-// A column as wide as the tank is water at rest (dx = 0.1, 0.5 s). The start is the continuum's
-// hydrostatic state, not the discrete one: the first rows settle onto the wall force, which acts
-// only once they are closer than r0, and the column rings acoustically. What must not happen is
-// flow: no particle moves as far as its own spacing, the free surface and the ends of the column
-// stay within one spacing (Z and eta within dx / L and dx / H), and the kinetic energy stays a
-// small fraction of the column's potential energy (1 %; measured values printed).
-BOOST_AUTO_TEST_CASE(a_full_width_column_stays_at_rest) {
-  RunOptions o;
-  o.scene = "dam-break";
-  o.assignments = {"dx=0.1", "column_width=4"};
-  o.t_end = 0.5;
-  o.output_every = 0.05;
-  o.vtk = false;
-  o.quiet = true;
-  o.output = fs::temp_directory_path() / "molsph_test_dam_break_at_rest";
-  fs::remove_all(o.output);
-  const RunResult r = run_simulation(o);
-  BOOST_TEST(r.status == "ok", r.message);
-  std::ifstream f(o.output / "final.csv");
-  std::string line;
-  std::getline(f, line);
-  const double dx = 0.1;
-  const long rows = 20;
-  double moved = 0.0, vmax = 0.0;
-  long count = 0;
-  while (std::getline(f, line)) {
-    std::stringstream ls(line);
-    std::vector<double> v;
-    for (std::string c; std::getline(ls, c, ',');) v.push_back(std::stod(c));
-    const long id = static_cast<long>(v[0]);
-    const double x0 = (static_cast<double>(id / rows) + 0.5) * dx, y0 = (static_cast<double>(id % rows) + 0.5) * dx;
-    moved = std::max(moved, std::hypot(v[1] - x0, v[2] - y0));
-    vmax = std::max(vmax, std::hypot(v[3], v[4]));
-    ++count;
-  }
-  BOOST_TEST(count == 40 * rows);
-  std::vector<std::string> h;
-  const auto series = read_series(o.output / "series.csv", h);
-  const std::size_t Z = static_cast<std::size_t>(column_index(h, "Z")), eta = static_cast<std::size_t>(column_index(h, "eta")),
-                    ke = static_cast<std::size_t>(column_index(h, "kinetic_energy")),
-                    pe = static_cast<std::size_t>(column_index(h, "potential_energy"));
-  double ke_max = 0.0;
-  for (const auto& row : series) {
-    BOOST_TEST(std::abs(row[Z] - 1.0) <= dx / 4.0);  // Z = front / L, L = column_width = 4
-    BOOST_TEST(std::abs(row[eta] - 1.0) <= dx / 2.0);
-    ke_max = std::max(ke_max, row[ke]);
-  }
-  BOOST_TEST_MESSAGE("at rest: largest displacement " << moved / dx << " dx, speed " << vmax
-                                                     << " m/s, kinetic energy " << ke_max / series.front()[pe]
-                                                     << " of the potential energy");
-  BOOST_TEST(moved < dx);
-  BOOST_TEST(ke_max < 0.01 * series.front()[pe]);
 }
 
 BOOST_AUTO_TEST_SUITE_END()
