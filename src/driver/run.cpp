@@ -24,6 +24,7 @@
 #include "molsph/core/sundials_handles.hpp"
 #include "molsph/driver/interrupt.hpp"
 #include "molsph/driver/progress.hpp"
+#include "molsph/driver/run_option_table.hpp"
 #include "molsph/driver/run_options.hpp"
 #include "molsph/driver/runaway_guard.hpp"
 #include "molsph/formulation/registry.hpp"
@@ -174,7 +175,8 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
     step.atol_position = o.atol_position.value_or(a * setup.length_scale);
     step.atol_density = o.atol_density.value_or(a * setup.model->eos.rho0);
   }
-  const std::string config_text = resolved_config(o, scene.name(), params, step, t_end, output_every);
+  const RunOptions resolved = resolved_options(o, step, t_end, output_every);
+  const std::string config_text = resolved_config(resolved, params);
   // The checkpoint's options must be the run its config.toml records (no field edited alone).
   if (from && config_text != from->config)
     throw InputError(fmt::format("checkpoint '{}' is corrupt: its options are not the run its configuration records",
@@ -267,9 +269,11 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
         .add("eigen_version", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION))
         .add("nanoflann_version", fmt::format("{:x}", NANOFLANN_VERSION))
         .add("fmt_version", fmt::format("{}", FMT_VERSION));
-    JsonObject pj;
+    JsonObject pj, rj;
     for (const auto& p : params.all()) pj.add(p.key, p.value);
-    j.add_object("parameters", pj);
+    for (const auto& [key, value] : recorded_options(resolved))
+      if (!value.empty()) rj.add(key, value);
+    j.add_object("parameters", pj).add_object("run_options", rj);
     return j.str() + "\n";
   };
   auto write_summary = [&](const std::string& status) { write_file_atomically(summary_path, summary_text(status)); };
@@ -323,7 +327,7 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
     c.vtk_files = vtk.written();
     c.series = series;
     c.config = config_text;
-    c.options = encode_options(o, scene.name(), params, step, t_end, output_every);
+    c.options = encode_options(resolved, params);
     c.integration_seconds =
         integration_seconds_before +
         std::chrono::duration<double>(std::chrono::steady_clock::now() - integration_start).count();
@@ -463,10 +467,10 @@ RunResult resume_simulation(const std::filesystem::path& folder, bool quiet, std
   if (std::error_code ec; std::filesystem::exists(folder / "config.toml", ec)) {
     const std::string text = read_input_file(folder / "config.toml", kMaxConfigBytes, "config file");
     if (text != c.config) {
-      const ConfigFile run = parse_config(text, (folder / "config.toml").string());
-      if (run.scene && *run.scene != c.scene)
-        throw InputError(fmt::format("checkpoint '{}' is of scene '{}', but the run in '{}' is of scene '{}'",
-                                     path.string(), c.scene, folder.string(), *run.scene));
+      for (const auto& [key, scene] : parse_config(text, (folder / "config.toml").string()).run_options)
+        if (const RunOption* option = find_run_option(key); option && (option->use & kPositional) && scene != c.scene)
+          throw InputError(fmt::format("checkpoint '{}' is of scene '{}', but the run in '{}' is of scene '{}'",
+                                       path.string(), c.scene, folder.string(), scene));
       throw InputError(fmt::format("checkpoint '{}' is of another run: its configuration differs from '{}'",
                                    path.string(), (folder / "config.toml").string()));
     }

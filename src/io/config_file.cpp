@@ -5,7 +5,6 @@
 #include <algorithm>
 
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 
 #include "molsph/core/error.hpp"
 #include "molsph/io/input_file.hpp"
@@ -24,14 +23,6 @@ std::string scalar_text(const toml::node& node, const std::string& where) {
 
 }  // namespace
 
-const std::vector<std::string>& config_run_keys() {
-  static const std::vector<std::string> keys = {
-      "formulation", "integrator", "kernel", "neighbours", "skin", "dt", "cfl", "rtol", "atol", "atol-v",
-      "atol-x", "atol-rho", "max-dt", "initial-dt", "controller", "min-dt", "max-steps", "t-end",
-      "output-every", "threads", "vtk", "checkpoint-every", "max-wall-seconds"};
-  return keys;
-}
-
 ConfigFile parse_config(std::string_view text, const std::string& source) {
   toml::table table;
   try {
@@ -49,16 +40,7 @@ ConfigFile parse_config(std::string_view text, const std::string& source) {
       for (auto&& [rkey, rnode] : *run) {
         std::string flag(rkey.str());
         std::replace(flag.begin(), flag.end(), '_', '-');
-        const std::string where = fmt::format("{}: [run] {}", source, rkey.str());
-        if (flag == "scene") {
-          config.scene = scalar_text(rnode, where);
-          continue;
-        }
-        const auto& allowed = config_run_keys();
-        if (std::find(allowed.begin(), allowed.end(), flag) == allowed.end())
-          throw InputError(fmt::format("{}: unknown [run] key '{}' (valid: scene, {})", source, rkey.str(),
-                                       fmt::join(allowed, ", ")));
-        config.run_options.emplace_back(flag, scalar_text(rnode, where));
+        config.run_options.emplace_back(flag, scalar_text(rnode, fmt::format("{}: [run] {}", source, rkey.str())));
       }
     } else {
       config.assignments.push_back(k + "=" + scalar_text(node, fmt::format("{}: {}", source, k)));

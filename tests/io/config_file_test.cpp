@@ -1,5 +1,5 @@
 // TOML configuration files: keys map to --set assignments and [run] options; malformed files
-// and unknown keys are InputErrors naming the file and the problem.
+// are InputErrors naming the file and the problem.
 #include <boost/test/unit_test.hpp>
 
 #include <algorithm>
@@ -25,14 +25,14 @@ t_end = 0.004
 rtol = 1e-7
 vtk = false
 )", "test.toml");
-  BOOST_TEST(c.scene.value() == "elliptical-drop");
   auto has = [&](const std::string& a) { return std::find(c.assignments.begin(), c.assignments.end(), a) != c.assignments.end(); };
   BOOST_TEST(c.assignments.size() == 3u);
   BOOST_TEST(has("alpha=0.05"));
   BOOST_TEST(has("particles=5000"));
   BOOST_TEST(has("layout=lattice"));
   std::map<std::string, std::string> run(c.run_options.begin(), c.run_options.end());
-  BOOST_TEST(run.size() == 4u);
+  BOOST_TEST(run.size() == 5u);
+  BOOST_TEST(run["scene"] == "elliptical-drop");
   BOOST_TEST(run["integrator"] == "dormand-prince");
   BOOST_TEST(run["t-end"] == "0.004");  // t_end in the file is the --t-end flag
   BOOST_TEST(run["rtol"] == "1e-07");   // shortest round-trip text of the double
@@ -42,7 +42,7 @@ vtk = false
 BOOST_AUTO_TEST_CASE(malformed_files_are_input_errors) {
   BOOST_CHECK_THROW(parse_config("alpha = ", "a.toml"), InputError);
   BOOST_CHECK_THROW(parse_config("[run\n", "a.toml"), InputError);
-  BOOST_CHECK_THROW(parse_config("[run]\nwarp = 9\n", "a.toml"), InputError);  // unknown [run] key
+  // An unknown [run] key is the driver's to refuse (tests/driver/run_option_table_test.cpp).
   BOOST_CHECK_THROW(parse_config("alpha = [1, 2]\n", "a.toml"), InputError);  // not a scalar
   BOOST_CHECK_THROW(parse_config("run = 3\n", "a.toml"), InputError);         // run must be a table
   BOOST_CHECK_THROW(read_config_file("/nonexistent/molsph.toml"), InputError);

@@ -22,21 +22,27 @@ inline constexpr int kMaxThreads = 1024;
 /// The hardware threads this process may run on (its CPU affinity), at least 1.
 int hardware_threads();
 
-/// Throws InputError for options no run accepts: a value out of the CLI's range, or an
-/// inconsistent set (--min-dt not below t_end, a fixed --dt below --min-dt, --max-dt,
-/// --initial-dt or --controller without adaptive stepping, --controller with cvode-adams, more
-/// than kMaxOutputs outputs). `t_end` and `output_every` are the resolved ones.
+/// Throws InputError for options no run accepts: a value out of the range the run option table
+/// declares (driver/run_option_table.hpp), or an inconsistent set (--min-dt not below t_end, a
+/// fixed --dt below --min-dt, an adaptive setting without adaptive stepping, --controller with
+/// cvode-adams, more than kMaxOutputs outputs). `t_end` and `output_every` are the resolved ones.
 void validate_options(const RunOptions& o, double t_end, double output_every);
 
-/// DIR/config.toml: everything a run resolved, in the form --config reads (strings escaped,
-/// the command line quoted in a comment with control bytes and invalid UTF-8 escaped).
-std::string resolved_config(const RunOptions& o, const std::string& scene, const ParameterSet& params,
-                            const StepControl& step, double t_end, double output_every);
+/// The run as it is recorded: `o` with the resolved step control (min_dt, the tolerance blocks
+/// from --atol and the scene's scales), t_end and output_every filled in.
+RunOptions resolved_options(const RunOptions& o, const StepControl& step, double t_end, double output_every);
 
-/// The resolved run options as a checkpoint keeps them, key -> text, and back.
-std::vector<std::pair<std::string, std::string>> encode_options(const RunOptions& o, const std::string& scene,
-                                                                const ParameterSet& params, const StepControl& s,
-                                                                double t_end, double output_every);
+/// DIR/config.toml of resolved options: the parameters, then the [run] table of the recorded
+/// options (driver/run_option_table.hpp), in the form --config reads (strings escaped, the
+/// command line quoted in a comment with control bytes and invalid UTF-8 escaped).
+std::string resolved_config(const RunOptions& resolved, const ParameterSet& params);
+
+/// The checkpoint's options record: every recorded option (TOML key -> normal text, "" if
+/// unset), the command line and one "set" (--set's key) per parameter; and back, through the
+/// command line's checks.
+inline constexpr const char* kCommandLineRecord = "command_line";
+std::vector<std::pair<std::string, std::string>> encode_options(const RunOptions& resolved,
+                                                                const ParameterSet& params);
 RunOptions decode_options(const Checkpoint& c, const std::string& source);
 
 /// The fields of a decoded checkpoint that do not depend on the rebuilt system: t within

@@ -28,7 +28,7 @@
 //   f64 vector            the runaway guard's running state (driver/runaway_guard.hpp)
 //   list of (f64, string) the VTK files written so far (time, path relative to DIR)
 //   string   series.csv so far;  string  config.toml (the resolved configuration)
-//   list of (string, string)  the resolved run options, key -> text (driver/run.cpp)
+//   list of (string, string)  the recorded run options, TOML key -> text (driver/run_options.hpp)
 //   f64      integration_seconds spent so far
 //
 // A file that is too short, has another magic, byte order or format version, or fails its
@@ -47,7 +47,9 @@
 
 namespace molsph {
 
-inline constexpr std::uint32_t kCheckpointFormat = 2;  // 2: the runaway guard's state, neighbour_builds
+// 2: the runaway guard's state, neighbour_builds; 3: the options record generated from the run
+// option table (TOML keys, every recorded option, no step mode field)
+inline constexpr std::uint32_t kCheckpointFormat = 3;
 inline constexpr std::string_view kCheckpointMagic = "MOLSPHCK";
 inline constexpr std::size_t kCheckpointHeaderBytes = 24;  // magic, version, marker, length
 

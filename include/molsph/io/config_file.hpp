@@ -1,12 +1,13 @@
 // Run configuration files (TOML, read with toml++). Top-level keys are the `--set` keys of the
 // scene and formulation; the optional [run] table holds the run options (scene, formulation,
-// integrator, step control, times...). Command-line flags override the file. Every run writes
-// its complete resolved configuration as DIR/config.toml, so `molsph run --config
-// DIR/config.toml --output NEW` repeats it exactly.
+// integrator, step control, times...). This reader only turns the file into text pairs: which
+// [run] keys exist and what they accept is the driver's run option table
+// (driver/run_option_table.hpp), which checks them as it checks flags. Every run writes its
+// complete resolved configuration as DIR/config.toml, so `molsph run --config DIR/config.toml
+// --output NEW` repeats it exactly.
 #pragma once
 
 #include <filesystem>
-#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -15,13 +16,11 @@
 namespace molsph {
 
 struct ConfigFile {
-  std::optional<std::string> scene;
-  std::vector<std::pair<std::string, std::string>> run_options;  // [run] key (as the flag, without --) -> text
+  // [run] key, spelt as the flag without -- ("t_end" becomes "t-end"), -> the value's text as
+  // a flag would take it (a boolean as on/off). TOML keys are unique: order is immaterial.
+  std::vector<std::pair<std::string, std::string>> run_options;
   std::vector<std::string> assignments;  // top-level KEY=VALUE (TOML keys are unique: order is immaterial)
 };
-
-/// The [run] keys a file may hold, as flag names (e.g. "t-end").
-const std::vector<std::string>& config_run_keys();
 
 /// Parses TOML text; throws InputError naming the source, line and problem.
 ConfigFile parse_config(std::string_view text, const std::string& source);
