@@ -25,14 +25,14 @@
 #include "molsph/driver/interrupt.hpp"
 #include "molsph/driver/progress.hpp"
 #include "molsph/driver/run_option_table.hpp"
+#include "molsph/driver/run_outputs.hpp"
+#include "molsph/driver/run_parameters.hpp"
 #include "molsph/driver/run_options.hpp"
 #include "molsph/driver/runaway_guard.hpp"
 #include "molsph/formulation/registry.hpp"
 #include "molsph/integrator/registry.hpp"
 #include "molsph/io/atomic_file.hpp"
 #include "molsph/io/checkpoint.hpp"
-#include "molsph/io/config_file.hpp"
-#include "molsph/io/input_file.hpp"
 #include "molsph/io/json_writer.hpp"
 #include "molsph/io/output_lock.hpp"
 #include "molsph/io/vtk_writer.hpp"
@@ -45,68 +45,8 @@ namespace {
 
 constexpr int D = kSceneDim;
 
-ParameterSet resolve_parameters(const Scene& scene, const std::string& formulation,
-                                const std::vector<std::string>& assignments) {
-  ParameterSet params;
-  declare_formulation_parameters(formulation, params);
-  scene.declare_parameters(params);
-  declare_particle_order(params);
-  declare_runaway_parameters(params);
-  for (const auto& a : assignments) params.set_assignment(a);
-  return params;
-}
-
-std::string step_control_text(const StepControl& s) {
-  switch (s.mode) {
-    case StepControl::Mode::fixed: return fmt::format("fixed dt = {:.6g} s", s.dt);
-    case StepControl::Mode::cfl: return fmt::format("CFL rule, cfl = {:.6g}", s.cfl);
-    case StepControl::Mode::adaptive:
-      return fmt::format("adaptive, rtol = {:.3g}, atol = (v {:.3g}, x {:.3g}, rho {:.3g})", s.rtol,
-                         s.atol_velocity, s.atol_position, s.atol_density);
-  }
-  return "";
-}
-
-/// One row per particle in the order of the scene's numbering: row `id` is the particle the
-/// scene made as number id, whatever the internal order (ids[k] = id of internal particle k).
-std::string final_csv(const ConstStateView<D>& y, const SphModel<D>& model, const std::vector<long>& ids) {
-  std::string out = "id,x,y,vx,vy,rho,p,m\n";
-  out.reserve(static_cast<std::size_t>(y.particles()) * 150);
-  std::vector<long> internal(ids.size());
-  for (std::size_t k = 0; k < ids.size(); ++k) internal[static_cast<std::size_t>(ids[k])] = static_cast<long>(k);
-  for (long id = 0; id < y.particles(); ++id) {
-    const long i = internal[static_cast<std::size_t>(id)];
-    out += fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", id, y.x(0, i), y.x(1, i),
-                       y.v(0, i), y.v(1, i), y.rho[i], model.eos.pressure(y.rho[i]), model.mass[i]);
-  }
-  return out;
-}
-
 }  // namespace
 
-std::string scene_help(const std::string& scene_name, const std::string& formulation) {
-  const Scene& scene = find_scene(scene_name);
-  const ParameterSet params = resolve_parameters(scene, formulation, {});
-  return fmt::format("{}: {}\ndefault --t-end {} s\n\nkeys for --set KEY=VALUE (formulation '{}'):\n{}",
-                     scene.name(), scene.description(), scene.default_t_end(), formulation, params.help());
-}
-
-namespace {
-
-/// A new run in a folder used before removes the files of the earlier run that it might not
-/// rewrite (a checkpoint, VTK files when --vtk off or fewer outputs): a folder never mixes two
-/// runs. Only molsph's own names are touched; a user's other files stay.
-void remove_earlier_run(const std::filesystem::path& dir) {
-  std::error_code ec;
-  for (const char* name : {"checkpoint", "particles.pvd", "final.csv", "series.csv"})
-    std::filesystem::remove(dir / name, ec);
-  for (const auto& e : std::filesystem::directory_iterator(dir / "vtk", ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.starts_with("particles_") && name.ends_with(".vtp")) std::filesystem::remove(e.path(), ec);
-  }
-}
-
-/// A run from t = 0 (from == nullptr) or continued from a checkpoint.
 RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
   const auto wall_start = std::chrono::steady_clock::now();
   // First of all, so that a signal at any moment from here on ends the run cleanly (before its
@@ -452,41 +392,6 @@ RunResult run_or_resume(const RunOptions& o, const Checkpoint* from) {
   return result;
 }
 
-}  // namespace
-
 RunResult run_simulation(const RunOptions& o) { return run_or_resume(o, nullptr); }
-
-RunResult resume_simulation(const std::filesystem::path& folder, bool quiet, std::optional<double> max_wall_seconds) {
-  const auto path = folder / "checkpoint";
-  const Checkpoint c = read_checkpoint(path);
-  if (c.molsph_version != MOLSPH_VERSION || c.git_commit != MOLSPH_GIT_COMMIT)
-    throw InputError(fmt::format("checkpoint '{}' was written by molsph {} ({}); this is molsph {} ({}): resume it "
-                                 "with the version that wrote it",
-                                 path.string(), c.molsph_version, c.git_commit, MOLSPH_VERSION, MOLSPH_GIT_COMMIT));
-  // The folder's own record of its run: a checkpoint copied in from another run is refused.
-  if (std::error_code ec; std::filesystem::exists(folder / "config.toml", ec)) {
-    const std::string text = read_input_file(folder / "config.toml", kMaxConfigBytes, "config file");
-    if (text != c.config) {
-      for (const auto& [key, scene] : parse_config(text, (folder / "config.toml").string()).run_options)
-        if (const RunOption* option = find_run_option(key); option && (option->use & kPositional) && scene != c.scene)
-          throw InputError(fmt::format("checkpoint '{}' is of scene '{}', but the run in '{}' is of scene '{}'",
-                                       path.string(), c.scene, folder.string(), scene));
-      throw InputError(fmt::format("checkpoint '{}' is of another run: its configuration differs from '{}'",
-                                   path.string(), (folder / "config.toml").string()));
-    }
-  }
-  RunOptions o = decode_options(c, path.string());
-  if (o.scene != c.scene)
-    throw InputError(fmt::format("checkpoint '{}' is corrupt: scene '{}' in its header, '{}' in its options",
-                                 path.string(), c.scene, o.scene));
-  if (o.formulation != c.formulation || make_integrator(o.integrator)->name() != c.integrator)
-    throw InputError(fmt::format("checkpoint '{}' is corrupt: formulation '{}' and integrator '{}' in its header, "
-                                 "'{}' and '{}' in its options",
-                                 path.string(), c.formulation, c.integrator, o.formulation, o.integrator));
-  o.output = folder;
-  o.quiet = quiet;
-  if (max_wall_seconds) o.max_wall_seconds = max_wall_seconds;
-  return run_or_resume(o, &c);
-}
 
 }  // namespace molsph

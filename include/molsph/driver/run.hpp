@@ -65,6 +65,8 @@ struct RunResult {
   std::filesystem::path checkpoint;  // the checkpoint this run left, if any
 };
 
+struct Checkpoint;  // io/checkpoint.hpp
+
 /// Runs the simulation. Throws InputError for invalid options (driver/run_options.hpp), an
 /// unwritable folder or one in use by another run, before anything is written.
 RunResult run_simulation(const RunOptions& options);
@@ -77,6 +79,10 @@ RunResult run_simulation(const RunOptions& options);
 /// invocation's wall time (a run's limit is not recorded: it belongs to the invocation).
 RunResult resume_simulation(const std::filesystem::path& folder, bool quiet = false,
                             std::optional<double> max_wall_seconds = std::nullopt);
+
+/// What run_simulation and resume_simulation share: the run from t = 0 (from == nullptr) or
+/// continued from a decoded checkpoint, whose fields it checks before anything is written.
+RunResult run_or_resume(const RunOptions& options, const Checkpoint* from);
 
 /// The parameter set a run would resolve (scene keys + formulation keys), for --help.
 std::string scene_help(const std::string& scene, const std::string& formulation);
