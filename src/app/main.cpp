@@ -1,5 +1,5 @@
-// molsph: the command-line front end. Parses flags into RunOptions and hands them to the
-// driver; every listing is generated from the registries of scenes, formulations, integrators
+// molsph: the command-line front end. The driver turns the arguments into RunOptions
+// (driver/run_command_line.hpp, generated from the run option table); every listing is generated from the registries of scenes, formulations, integrators
 // and kernels. Exit status: 0 ok, 1 unstable or failed run (out of memory, disk full: status
 // error; a blown-up run stopped by the runaway guard, driver/runaway_guard.hpp: unstable), 2 bad
 // input refused before anything is written (a refused checkpoint, a folder in use by another run
