@@ -1,12 +1,15 @@
-// `molsph resume DIR`: the checks that a checkpoint belongs to the run in DIR and to this
-// binary, then the run loop of run.cpp from the checkpoint's state.
+// `molsph resume DIR`: the checkpoint read and matched against DIR's own record of its run,
+// its options decoded through the command line's checks, then the run continued.
+#include <system_error>
+
 #include <fmt/format.h>
 
 #include "molsph/core/error.hpp"
-#include "molsph/driver/checkpoint.hpp"
 #include "molsph/driver/run.hpp"
+#include "molsph/driver/run_option_table.hpp"
 #include "molsph/driver/run_options.hpp"
 #include "molsph/integrator/registry.hpp"
+#include "molsph/driver/checkpoint.hpp"
 #include "molsph/io/config_file.hpp"
 #include "molsph/io/input_file.hpp"
 
@@ -23,10 +26,10 @@ RunResult resume_simulation(const std::filesystem::path& folder, bool quiet, std
   if (std::error_code ec; std::filesystem::exists(folder / "config.toml", ec)) {
     const std::string text = read_input_file(folder / "config.toml", kMaxConfigBytes, "config file");
     if (text != c.config) {
-      const ConfigFile run = parse_config(text, (folder / "config.toml").string());
-      if (run.scene && *run.scene != c.scene)
-        throw InputError(fmt::format("checkpoint '{}' is of scene '{}', but the run in '{}' is of scene '{}'",
-                                     path.string(), c.scene, folder.string(), *run.scene));
+      for (const auto& [key, scene] : parse_config(text, (folder / "config.toml").string()).run_options)
+        if (const RunOption* option = find_run_option(key); option && (option->use & kPositional) && scene != c.scene)
+          throw InputError(fmt::format("checkpoint '{}' is of scene '{}', but the run in '{}' is of scene '{}'",
+                                       path.string(), c.scene, folder.string(), scene));
       throw InputError(fmt::format("checkpoint '{}' is of another run: its configuration differs from '{}'",
                                    path.string(), (folder / "config.toml").string()));
     }

@@ -24,6 +24,7 @@
 #include "molsph/core/sundials_handles.hpp"
 #include "molsph/driver/interrupt.hpp"
 #include "molsph/driver/progress.hpp"
+#include "molsph/driver/run_option_table.hpp"
 #include "molsph/driver/run_options.hpp"
 #include "molsph/driver/run_parameters.hpp"
 #include "molsph/driver/runaway_guard.hpp"
@@ -98,7 +99,8 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
     step.atol_position = o.atol_position.value_or(a * setup.length_scale);
     step.atol_density = o.atol_density.value_or(a * setup.model->eos.rho0);
   }
-  const std::string config_text = resolved_config(o, scene.name(), params, step, t_end, output_every);
+  const RunOptions resolved = resolved_options(o, step, t_end, output_every);
+  const std::string config_text = resolved_config(resolved, params);
   // The checkpoint's options must be the run its config.toml records (no field edited alone).
   if (from && config_text != from->config)
     throw InputError(fmt::format("checkpoint '{}' is corrupt: its options are not the run its configuration records",
@@ -191,9 +193,11 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
         .add("eigen_version", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION))
         .add("nanoflann_version", fmt::format("{:x}", NANOFLANN_VERSION))
         .add("fmt_version", fmt::format("{}", FMT_VERSION));
-    JsonObject pj;
+    JsonObject pj, rj;
     for (const auto& p : params.all()) pj.add(p.key, p.value);
-    j.add_object("parameters", pj);
+    for (const auto& [key, value] : recorded_options(resolved))
+      if (!value.empty()) rj.add(key, value);
+    j.add_object("parameters", pj).add_object("run_options", rj);
     return j.str() + "\n";
   };
   auto write_summary = [&](const std::string& status) { write_file_atomically(summary_path, summary_text(status)); };
@@ -247,7 +251,7 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
     c.vtk_files = vtk.written();
     c.series = series;
     c.config = config_text;
-    c.options = encode_options(o, scene.name(), params, step, t_end, output_every);
+    c.options = encode_options(resolved, params);
     c.integration_seconds =
         integration_seconds_before +
         std::chrono::duration<double>(std::chrono::steady_clock::now() - integration_start).count();
