@@ -44,6 +44,10 @@ void load_initial_state(const SceneSetup<Dim>& setup, const StateLayout<Dim>& la
   s.rho = setup.rho;
 }
 
+template std::unique_ptr<Formulation<2>> make_formulation<2>(const std::string&, const std::string&,
+                                                             const SphModel<2>&, const ParameterSet&);
+template std::unique_ptr<Formulation<3>> make_formulation<3>(const std::string&, const std::string&,
+                                                             const SphModel<3>&, const ParameterSet&);
 template std::unique_ptr<SphSystem<2>> make_system<2>(SceneSetup<2>&, const SystemChoices&, const ParameterSet&);
 template std::unique_ptr<SphSystem<3>> make_system<3>(SceneSetup<3>&, const SystemChoices&, const ParameterSet&);
 template void load_initial_state<2>(const SceneSetup<2>&, const StateLayout<2>&, double*);

@@ -85,4 +85,12 @@ std::unique_ptr<Formulation<Dim>> make_formulation(const std::string& name, cons
   return f;
 }
 
+// Every formulation with every kernel and term combination is one large instantiation: it is
+// made once, in src/system/make_system.cpp, instead of in every file that calls make_formulation
+// (five test files did, each recompiling all pair loops).
+extern template std::unique_ptr<Formulation<2>> make_formulation<2>(const std::string&, const std::string&,
+                                                                    const SphModel<2>&, const ParameterSet&);
+extern template std::unique_ptr<Formulation<3>> make_formulation<3>(const std::string&, const std::string&,
+                                                                    const SphModel<3>&, const ParameterSet&);
+
 }  // namespace molsph
