@@ -74,27 +74,39 @@ class DropDiagnostics final : public SceneDiagnostics<2> {
     max_a_error_ = std::max(max_a_error_, last_[8]);
     max_ab_error_ = std::max(max_ab_error_, last_[9]);
     max_b_error_ = std::max(max_b_error_, std::abs(b - ex.b()) / ex.b());
+    // The same three errors from the extreme particles (a_extent, b_extent): a referee's second
+    // measure, which the moments can hide (a ragged tip moves the extent, hardly the moment).
+    max_a_extent_error_ = std::max(max_a_extent_error_, std::abs(last_[5] - ex.a) / ex.a);
+    max_b_extent_error_ = std::max(max_b_extent_error_, std::abs(last_[6] - ex.b()) / ex.b());
+    max_ab_extent_error_ = std::max(max_ab_extent_error_, std::abs(last_[5] * last_[6] - 1.0));
     return last_;
   }
 
-  // [max_a_error, max_b_error, max_ab_error, exact solution's t, A, a, last measures...]: the
-  // exact solution is integrated on from the previous output, so its point is state too.
+  // [max_a_error, max_b_error, max_ab_error, exact solution's t, A, a, the three extent maxima,
+  // last measures...]: the exact solution is integrated on from the previous output, so its
+  // point is state too.
+  static constexpr std::size_t kRunningHead = 9;
   [[nodiscard]] std::vector<double> running_state() const override {
     const auto e = exact_.value();
-    std::vector<double> s = {max_a_error_, max_b_error_, max_ab_error_, exact_.time(), e.A, e.a};
+    std::vector<double> s = {max_a_error_,        max_b_error_,        max_ab_error_,
+                             exact_.time(),       e.A,                 e.a,
+                             max_a_extent_error_, max_b_extent_error_, max_ab_extent_error_};
     s.insert(s.end(), last_.begin(), last_.end());
     return s;
   }
 
   void restore_running_state(const std::vector<double>& s) override {
-    if (s.size() != 6 && s.size() != 6 + columns().size())
-      throw InputError(fmt::format("checkpoint carries {} drop diagnostics, expected 6 or {}", s.size(),
-                                   6 + columns().size()));
+    if (s.size() != kRunningHead && s.size() != kRunningHead + columns().size())
+      throw InputError(fmt::format("checkpoint carries {} drop diagnostics, expected {} or {}", s.size(),
+                                   kRunningHead, kRunningHead + columns().size()));
     max_a_error_ = s[0];
     max_b_error_ = s[1];
     max_ab_error_ = s[2];
     exact_.restore(s[3], {s[4], s[5]});
-    last_.assign(s.begin() + 6, s.end());
+    max_a_extent_error_ = s[6];
+    max_b_extent_error_ = s[7];
+    max_ab_extent_error_ = s[8];
+    last_.assign(s.begin() + static_cast<long>(kRunningHead), s.end());
   }
 
   [[nodiscard]] std::vector<std::pair<std::string, double>> summary() const override {
@@ -108,9 +120,13 @@ class DropDiagnostics final : public SceneDiagnostics<2> {
             {"ab_error", last_[9]},
             {"a_extent_error", std::abs(last_[5] - last_[3]) / last_[3]},
             {"b_extent_error", std::abs(last_[6] - last_[4]) / last_[4]},
+            {"ab_extent_error", std::abs(last_[5] * last_[6] - 1.0)},
             {"max_a_error", max_a_error_},
             {"max_b_error", max_b_error_},
-            {"max_ab_error", max_ab_error_}};
+            {"max_ab_error", max_ab_error_},
+            {"max_a_extent_error", max_a_extent_error_},
+            {"max_b_extent_error", max_b_extent_error_},
+            {"max_ab_extent_error", max_ab_extent_error_}};
   }
 
  private:
@@ -120,6 +136,7 @@ class DropDiagnostics final : public SceneDiagnostics<2> {
   double xx0_ = 1, yy0_ = 1, xmax0_ = 1, ymax0_ = 1;
   std::vector<double> last_;
   double max_a_error_ = 0.0, max_b_error_ = 0.0, max_ab_error_ = 0.0;
+  double max_a_extent_error_ = 0.0, max_b_extent_error_ = 0.0, max_ab_extent_error_ = 0.0;
 };
 
 }  // namespace

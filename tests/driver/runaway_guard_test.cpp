@@ -198,15 +198,18 @@ BOOST_AUTO_TEST_CASE(running_state_restores_the_same_decisions) {
   BOOST_CHECK_THROW(b.restore_running_state({0.0}, "test"), InputError);
 }
 
-// The dam break with corrected SPH at twice its stability limit (modified Euler's limit there
-// is CFL 0.19-0.22, paper/stability.md), walls only counted: the unguarded run's own series
+// The dam break with corrected SPH as the paper writes it (no density diffusion, no artificial
+// viscosity) at a fixed step twice its stability limit (dt = 8e-4 s at dx = 0.1 is CFL 0.4 of
+// the rule without the correction's amplification; modified Euler's limit there is CFL
+// 0.19-0.22, paper/stability.md), walls only counted: the unguarded run's own series
 // (energies summed column by column by the scene's measures) shows the total energy crossing
 // E(0) + 0.5 PE(0) between two outputs; the guarded run must stop in that interval: not
 // before the energy is over the bound, and no later than the first output that shows it.
 BOOST_AUTO_TEST_CASE(a_blown_up_dam_break_stops_where_its_energy_crosses_the_bound) {
   const fs::path on = fresh_dir("runaway_on"), off = fresh_dir("runaway_off");
   const std::string common =
-      "run dam-break --formulation corrected --cfl 0.4 --set dx=0.1 --set wall_failure=count --t-end 0.3 "
+      "run dam-break --formulation corrected --dt 8e-4 --set dx=0.1 --set density_diffusion=off --set alpha=0 "
+      "--set wall_failure=count --t-end 0.3 "
       "--output-every 0.002 --vtk off --quiet";
   const auto r_off = run_molsph(common + " --set runaway_guard=off --output " + off.string());
   BOOST_REQUIRE_MESSAGE(r_off.status == 0 || r_off.status == 1, r_off.output);
@@ -241,12 +244,14 @@ BOOST_AUTO_TEST_CASE(a_blown_up_dam_break_stops_where_its_energy_crosses_the_bou
   for (std::size_t i = 0; i < cross; ++i) BOOST_TEST(rows_on[i] == rows[i], "row " << i);
 }
 
-// The case in small: standard-corrected SPH on the drop beyond its stability limit
-// (modified Euler's limit is CFL 0.375-0.44 there). Unguarded it computes for thousands of
-// steps until a particle leaves the domain; guarded it stops within 100 steps.
+// The case in small: standard-corrected SPH without density diffusion on the drop
+// beyond its stability limit (CFL 1.3 of the rule with the correction's amplification, which
+// takes 2.6 times standard SPH's steps on this drop: about CFL 0.5 of the rule without it, where
+// modified Euler's limit was 0.375-0.44). Unguarded it computes for thousands of steps until a
+// particle leaves the domain; guarded it stops within 100 steps (48 measured).
 BOOST_AUTO_TEST_CASE(a_blown_up_drop_stops_soon) {
   const fs::path on = fresh_dir("runaway_drop_on"), off = fresh_dir("runaway_drop_off");
-  const std::string common = "run elliptical-drop --formulation standard-corrected --cfl 0.5 --vtk off --quiet";
+  const std::string common = "run elliptical-drop --formulation standard-corrected --cfl 1.3 --set density_diffusion=off --vtk off --quiet";
   const auto r_on = run_molsph(common + " --output " + on.string());
   BOOST_TEST(r_on.status == 1, r_on.output);
   BOOST_TEST(r_on.output.find("runaway energy") != std::string::npos, r_on.output);

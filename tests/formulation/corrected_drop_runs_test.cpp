@@ -44,21 +44,21 @@ std::ostream& operator<<(std::ostream& os, const Case& c) { return os << c.formu
 // max |ab - 1|:
 //   standard, every integrator:                     0.81 %, 0.54 %
 //   corrected, midpoint / rk4 / dormand-prince / cvode-adams: 0.011 %, 0.087 %
-//   corrected, modified-euler / verlet at cfl 0.15: 0.0105 %, 0.087 %. They run at cfl 0.15
-//     because at the default 0.3 both are at their stability limit (0.31-0.375,
-//     paper/stability.md): the correction stiffens the drop's tips late in the run, pressure
-//     noise grows from t ~ 0.006 s (0.79 %, 0.80 %), and the total energy gains 0.499 of its
-//     initial value, a hair under the runaway guard's bound 0.5: whether the run ends ok would
-//     depend on the last bits of the arithmetic.
+//   corrected, modified-euler / verlet:             0.0105 %, 0.087 %
 //   standard-corrected, every integrator:           0.11 %, 0.09 %
+// (measured before density diffusion became the corrected formulations' default; the re-measured
+// values are in paper/figure1.md). Every case runs at the default step rule: the rule accounts for
+// the correction's amplification (SphSystem::stable_dt), so the corrected formulations are
+// inside their stability limit without a step flag. Before it, modified Euler and Verlet had to
+// run corrected SPH at CFL 0.15: at 0.3 they were at their limit (0.31-0.375), and the total
+// energy gained 0.499 of its initial value.
 std::vector<Case> cases(const std::string& formulation) {
   std::vector<Case> out;
   for (const char* i : {"modified-euler", "midpoint", "verlet", "rk4", "dormand-prince", "cvode-adams"}) {
     const bool adaptive = std::string(i) == "dormand-prince" || std::string(i) == "cvode-adams";
-    const bool symplectic_pair = std::string(i) == "modified-euler" || std::string(i) == "verlet";
     if (formulation == "standard") out.push_back({"standard", i, adaptive, 0.015, 0.01});
     if (formulation == "corrected")
-      out.push_back({"corrected", i, adaptive, 3e-4, 2e-3, symplectic_pair ? 0.15 : 0.0});
+      out.push_back({"corrected", i, adaptive, 3e-4, 2e-3});
     if (formulation == "standard-corrected") out.push_back({"standard-corrected", i, adaptive, 2.5e-3, 2e-3});
   }
   return out;
@@ -115,18 +115,21 @@ BOOST_AUTO_TEST_SUITE_END()
 
 BOOST_AUTO_TEST_SUITE(corrected_drop_readings)
 
-// The readings without a free-surface condition: a uniform pressure exerts no force (collocation)
-// or the zeroth-order error of G_ji alone drives the surface (transpose), and the drop is lost
-// before t_end with every integrator. Measured (modified Euler): corrected collocation unstable
-// at t = 0.0045 s (ab - 1 = -10 % at 0.0036 s), standard-corrected collocation at 0.0041 s,
-// transpose at 0.0034 s. The test pins "unstable before 0.006 s".
+// The readings without a free-surface condition: a uniform pressure exerts no force
+// (collocation), and the drop is lost before t_end. Measured (modified Euler, the default step
+// rule, no density diffusion): corrected collocation unstable at t = 0.0023 s, standard-corrected
+// collocation at 0.0027 s (before the rule knew the correction's amplification: 0.0045 s and
+// 0.0041 s). The test pins "unstable before 0.006 s". These are readings of the paper's
+// equations, so they run without the corrected formulations' default density diffusion. The
+// transpose reading (standard-corrected, -G_ji), which blew up at t = 0.0034 s at the old rule's
+// CFL 0.3, reaches t_end at the new rule, with or without density diffusion: its failure was the
+// step's, so it is no longer listed here.
 BOOST_DATA_TEST_CASE(readings_without_a_free_surface_condition_lose_the_drop,
-                     bdata::make(std::vector<std::string>{"momentum_form=collocation", "pair_gradient=collocation",
-                                                          "pair_gradient=transpose"}),
+                     bdata::make(std::vector<std::string>{"momentum_form=collocation", "pair_gradient=collocation"}),
                      setting) {
   const std::string formulation = setting.starts_with("momentum_form") ? "corrected" : "standard-corrected";
   RunOptions o = drop_options(formulation, "modified-euler", false, setting.substr(setting.find('=') + 1));
-  o.assignments = {setting};
+  o.assignments = {setting, "density_diffusion=off"};
   const RunResult r = run_simulation(o);
   BOOST_TEST_MESSAGE(formulation << " " << setting << ": " << r.status << " at t = " << r.t_reached);
   BOOST_TEST(r.status == "unstable");

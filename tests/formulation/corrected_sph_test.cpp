@@ -44,11 +44,12 @@ BOOST_DATA_TEST_CASE(extra_pairs_beyond_the_support_change_nothing, bdata::make(
 // particle, boundary included (no particle of the drop falls back: sigma_min(L) >= 0.46), and
 // drho/dt = -rho tr(grad v) = 0. Round-off: ~25 terms V_j (v_j - v_i) G_ij^T of size
 // |v_j - v_i| |G| V ~ (100 * 2h)(2.2 / h) h^2 ~ 50 h, cancelling to 100; eps * 25 * 3 ~ 1e-14
-// absolute per entry; tolerance 1e-10 (1e-12 relative to the 100 s^-1 entries).
+// absolute per entry; tolerance 1e-10 (1e-12 relative to the 100 s^-1 entries). Without density
+// diffusion: the drop's exact-pressure density is not linear, so the diffusion term is not 0.
 BOOST_AUTO_TEST_CASE(velocity_gradient_of_the_drop_initial_field_is_exact) {
-  System s = make_drop(kVariational, 1308, 0.1);
+  System s = make_drop(kVariationalWithoutDiffusion, 1308, 0.1);
   const std::vector<double> f = s.rhs();
-  const auto& form = as_corrected(s);
+  const auto& form = as_corrected<false>(s);
   BOOST_TEST(form.counters()[1] == 0.0);  // correction_fallbacks
   const ConstStateView<2> y(s.system->layout(), s.y.data()), dy(s.system->layout(), f.data());
   const Eigen::Matrix2d exact{{-100.0, 0.0}, {0.0, 100.0}};

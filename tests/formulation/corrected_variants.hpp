@@ -32,6 +32,9 @@ struct Variant {
 inline std::ostream& operator<<(std::ostream& os, const Variant& v) { return os << v.label; }
 
 const Variant kVariational{"corrected (variational, default)", "corrected", {}};
+// Eq. (30)-(33) alone: the continuity equation without the default density diffusion.
+const Variant kVariationalWithoutDiffusion{"corrected (variational, no density diffusion)", "corrected",
+                                           {"density_diffusion=off"}};
 const Variant kCollocation{"corrected (collocation)", "corrected", {"momentum_form=collocation"}};
 const Variant kAntisymmetric{"standard-corrected (antisymmetric, default)", "standard-corrected", {}};
 const Variant kStandardCollocation{"standard-corrected (collocation)", "standard-corrected", {"pair_gradient=collocation"}};
@@ -117,9 +120,11 @@ inline MomentumBalance momentum_balance(System& s) {
   return b;
 }
 
-/// The default corrected formulation behind a system (for its velocity gradients).
-inline const CorrectedSph<2, CubicSpline<2>, CorrectedMomentum::variational>& as_corrected(const System& s) {
-  return dynamic_cast<const CorrectedSph<2, CubicSpline<2>, CorrectedMomentum::variational>&>(
+/// The variational corrected formulation behind a system (for its velocity gradients), with
+/// density diffusion (the default) or without it (kVariationalWithoutDiffusion).
+template <bool Diffusion = true>
+const CorrectedSph<2, CubicSpline<2>, CorrectedMomentum::variational, Diffusion>& as_corrected(const System& s) {
+  return dynamic_cast<const CorrectedSph<2, CubicSpline<2>, CorrectedMomentum::variational, Diffusion>&>(
       s.system->formulation());
 }
 

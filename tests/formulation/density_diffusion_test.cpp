@@ -285,21 +285,24 @@ BOOST_DATA_TEST_CASE(hydrostatic_column_is_no_less_at_rest, bdata::make(kFormula
 
 BOOST_AUTO_TEST_SUITE_END()
 
-// The run-level effect on the dam break (dx = 0.05, 800 particles, CFL 0.1, modified Euler, to
-// t = 0.4 s): the corrected formulations gain energy without the term (issue 11's diagnosis) and
-// the term turns the gain into a loss. Asserted conservatively: the largest rise of the total
-// energy above its initial value, over outputs every 0.02 s, is smaller with the term. Measured
-// (paper/density_diffusion.md): corrected +12.9 J without, 0 with (the energy only falls);
-// standard-corrected +414 J without (its runaway starts; it stops unstable at t = 0.49 s), 0
-// with. The run without the term is not required to end ok (the guard may stop it: its rise is
-// then above 0.5 of the potential energy, which only strengthens the comparison). One suite a
-// formulation, so that CTest runs them side by side (each about 50 s in Release on a loaded
-// machine).
+// The run-level effect on the dam break (dx = 0.05, 800 particles, CFL 0.6 of the step rule that
+// knows the correction's amplification, modified Euler, to t = 0.4 s; corrected SPH with mu only,
+// alpha = 0, as the paper writes it): the corrected formulations gain energy without the term
+// (issue 11's diagnosis) and the term cuts the gain. Asserted conservatively: the largest rise of
+// the total energy above its initial value, over outputs every 0.02 s, is smaller with the term.
+// Measured: corrected +3728 J without, +544 J with (the last output -277 J below the start);
+// standard-corrected +2951 J without, +56 J with (last output -506 J). At CFL 0.3 of this rule
+// corrected SPH gains nothing in 0.4 s either way (0 J, 0 J), so the test runs at 0.6, where the
+// undamped modes show within 0.4 s (before the rule knew the amplification the test ran at CFL
+// 0.1: +12.9 J without, 0 with). The run without the term is not required to end ok (the guard may
+// stop it: its rise is then above 0.5 of the potential energy, which only strengthens the
+// comparison). One suite a formulation, so that CTest runs them side by side.
 static void check_dam_break_energy(const std::string& name) {
   double rise[2] = {0.0, 0.0}, change[2] = {0.0, 0.0};
   for (const bool on : {false, true}) {
-    RunOptions o = run_options("dam-break", name, on, 0.1, "dam");
+    RunOptions o = run_options("dam-break", name, on, 0.6, "dam");
     o.assignments.emplace_back("dx=0.05");
+    if (name == "corrected") o.assignments.emplace_back("alpha=0");  // the paper's corrected SPH: mu only
     o.t_end = 0.4;
     o.output_every = 0.02;
     const RunResult r = run_simulation(o);

@@ -75,14 +75,26 @@ enum class CorrectedMomentum { variational, collocation };
 /// The constants of corrected SPH's terms.
 struct CorrectedSphParameters {
   double mu = 1.0e-3;  // physical dynamic viscosity, eq. (2), (30)-(33); water's, Pa s
+  // Artificial viscosity written as a physical one (not in the paper): mu_alpha = alpha rho0 h c0 /
+  // 8 in 2-D, / 10 in 3-D, the shear viscosity Monaghan's Pi_ij (eq. 24) with beta = 0 amounts to
+  // in the continuum limit (Monaghan 2005, Rep. Prog. Phys. 68:1703, sec. 4.5), added to mu.
+  // 0 by default (the paper's corrected SPH); the dam breaks set standard SPH's alpha = 0.1 for
+  // it too: water's mu damps nothing at their scale, and at dx = 0.02 a splash particle is
+  // thrown over the tank walls without it (paper/dam_break.md).
+  double alpha = 0.0;
   CorrectedMomentum momentum_form = CorrectedMomentum::variational;
-  DensityDiffusionParameters diffusion;
+  // On by default (not in the paper): without it the corrected formulations do not survive the
+  // dam break (issue 11; paper/dam_break.md), and on the drop it keeps or improves the error.
+  DensityDiffusionParameters diffusion{.on = true};
   FallbackBlendParameters correction;
 
   /// Declares the keys corrected SPH reads, these values as defaults (no artificial viscosity
   /// and no XSPH, eq. 30-33).
   void declare(ParameterSet& p) const {
     p.declare_real("mu", mu, 0.0, 1.0e6, "dynamic viscosity mu in T = -p I + 2 mu dev D, Pa s, eq. 2");
+    p.declare_real("alpha", alpha, 0.0, 10.0,
+                   "artificial viscosity as a physical one: adds alpha rho0 h c0 / 8 (2-D; / 10 in 3-D) to mu "
+                   "(Monaghan 2005)");
     p.declare_choice("momentum_form", momentum_form == CorrectedMomentum::variational ? "variational" : "collocation",
                      {"variational", "collocation"},
                      "eq. 30: Bonet and Lok's conservative form (variational) or div T at x_i (collocation)");
@@ -90,7 +102,7 @@ struct CorrectedSphParameters {
     correction.declare(p);
   }
   [[nodiscard]] static CorrectedSphParameters read(const ParameterSet& p) {
-    return {p.real("mu"),
+    return {p.real("mu"), p.real("alpha"),
             p.choice("momentum_form") == "variational" ? CorrectedMomentum::variational
                                                        : CorrectedMomentum::collocation,
             DensityDiffusionParameters::read(p), FallbackBlendParameters::read(p)};
@@ -135,6 +147,34 @@ CorrectionCounters compute_corrected_gradients(const GradientCorrection<Dim, Ker
   return {blended, fallbacks, min_condition};
 }
 
+/// The amplification of the gradient correction at every particle, for the time-step rule
+/// (Formulation::signal_amplification). The corrected gradient is A_i applied to the Shepard
+/// gradient (gradient_correction.hpp), so every operator built from it - the pressure gradient,
+/// the velocity divergence of the continuity equation - is scaled by up to |A_i|, and the
+/// frequency of the fastest acoustic mode through particle i by the same factor: the step that
+/// is stable for the kernel's own operators must shrink by it. The bound
+///   |A_i| <= (1 - s_i) / q_i + s_i,   q_i = sigma_min(L_i),  s_i the fallback weight,
+/// is the norm's bound of gradient_correction.hpp: about 1 in the interior (q = 0.9-1.02), 2.1-2.8
+/// at free surfaces and corners (q = 0.36-0.47), never above 1 / q_lo where the blend starts.
+/// It is clamped to >= 1: where q slightly exceeds 1 the kernel's own estimate is kept, so a
+/// corrected run's step never exceeds standard SPH's rule. `volume` is scratch (V_j at y).
+template <int Dim, class Kernel, class State>
+void correction_amplification(const GradientCorrection<Dim, Kernel>& correction, const State& y,
+                              const NeighbourList& nl, const Eigen::VectorXd& mass, Eigen::VectorXd& volume,
+                              std::span<double> amplification) {
+  const long n = y.particles();
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) volume[i] = mass[i] / y.rho[i];
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    const std::span<const ParticleIndex> list(nl.indices.data() + nl.begin(i),
+                                              static_cast<std::size_t>(nl.end(i) - nl.begin(i)));
+    const CorrectedGradient<Dim> g = correction.at(y.x.col(i), list, y.x, volume);
+    const double bound = g.condition > 0.0 ? (1.0 - g.safe_weight) / g.condition + g.safe_weight : 1.0;
+    amplification[static_cast<std::size_t>(i)] = std::max(1.0, bound);
+  }
+}
+
 template <int Dim, class Kernel, CorrectedMomentum Form, bool Diffusion = false>
 class CorrectedSph final : public Formulation<Dim> {
  public:
@@ -142,8 +182,9 @@ class CorrectedSph final : public Formulation<Dim> {
   using Matrix = Eigen::Matrix<double, Dim, Dim>;
 
   CorrectedSph(const SphModel<Dim>& model, const CorrectedSphParameters& p)
-      : model_(model), mu_(p.mu), kernel_(model.h), correction_(kernel_, p.correction.blend()),
-        volume_(model.particles()), pressure_(model.particles()),
+      : model_(model), mu_(p.mu + p.alpha * model.eos.rho0 * model.h * model.eos.c0() / (Dim == 2 ? 8.0 : 10.0)),
+        kernel_(model.h), correction_(kernel_, p.correction.blend()),
+        volume_(model.particles()), pressure_(model.particles()), step_volume_(model.particles()),
         gradient_(static_cast<std::size_t>(model.particles())),
         velocity_gradient_(static_cast<std::size_t>(model.particles()), Matrix::Zero()),
         stress_(static_cast<std::size_t>(model.particles()), Matrix::Zero()),
@@ -228,6 +269,12 @@ class CorrectedSph final : public Formulation<Dim> {
   [[nodiscard]] std::vector<std::string> counter_names() const override { return correction_counter_names(); }
   [[nodiscard]] std::vector<double> counters() const override { return counters_.values(); }
 
+  bool signal_amplification(const ConstStateView<Dim>& y, const NeighbourList& nl,
+                            std::span<double> amplification) override {
+    correction_amplification(correction_, y, nl, model_.mass, step_volume_, amplification);
+    return true;
+  }
+
   /// grad v_i of eq. (33) from the last evaluation ((grad v)_ab = d v_a / d x_b).
   [[nodiscard]] const std::vector<Matrix>& velocity_gradients() const { return velocity_gradient_; }
   /// The corrected gradient data of every particle from the last evaluation.
@@ -239,6 +286,7 @@ class CorrectedSph final : public Formulation<Dim> {
   Kernel kernel_;
   GradientCorrection<Dim, Kernel> correction_;
   Eigen::VectorXd volume_, pressure_;
+  Eigen::VectorXd step_volume_;  // V_j at the time-step rule's state (signal_amplification)
   std::vector<CorrectedGradient<Dim>> gradient_;
   std::vector<Matrix> velocity_gradient_, stress_;
   std::vector<Matrix> weighted_stress_;

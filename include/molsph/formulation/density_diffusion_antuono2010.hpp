@@ -53,8 +53,8 @@
 
 namespace molsph {
 
-/// `density_diffusion` and `delta`: every formulation declares them (off by default, the
-/// paper's equations).
+/// `density_diffusion` and `delta`: every formulation declares them, with its own default (off
+/// for standard SPH, the paper's equations; on for the corrected formulations, which need it).
 struct DensityDiffusionParameters {
   bool on = false;
   double delta = 0.1;         // Antuono et al.'s value

@@ -5,6 +5,7 @@
 //   standard_corrected_sph.hpp  (eq. 34-35)
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,16 @@ class Formulation {
   /// correction fell back). Names are fixed at construction; values refer to the last call.
   [[nodiscard]] virtual std::vector<std::string> counter_names() const { return {}; }
   [[nodiscard]] virtual std::vector<double> counters() const { return {}; }
+
+  /// For the time-step rule (SphSystem::stable_dt): fills amplification[i] >= 1, the factor by
+  /// which this discretisation raises the fastest signal of particle i above the h / (c + |v|)
+  /// of the kernel's own operators, for the state y (a pure function of y: `neighbours` is a
+  /// list valid for y). A formulation whose operators are the kernel's own (standard SPH)
+  /// fills nothing and returns false: factor 1 everywhere, nothing computed.
+  virtual bool signal_amplification(const ConstStateView<Dim>& /*y*/, const NeighbourList& /*neighbours*/,
+                                    std::span<double> /*amplification*/) {
+    return false;
+  }
 };
 
 }  // namespace molsph

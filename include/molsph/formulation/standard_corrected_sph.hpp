@@ -23,7 +23,8 @@
 //   consistent, but sum_j V_j G_ij = 0 makes a uniform pressure exert no force, also at the
 //   free surface, so the drop's pressure drifts up unresisted (measured: blow-up at
 //   t = 0.0041 s, 1308 particles, every integrator). Transpose carries the zeroth-order error
-//   p_i sum_j m_j G_ji / rho_i^2 in the interior and blows up at t = 0.0034 s.
+//   p_i sum_j m_j G_ji / rho_i^2 in the interior and blew up at t = 0.0034 s under the old
+//   step rule (CFL 0.3 without the correction's amplification); at the current rule it reaches t_end.
 // - The default antisymmetrises the two readings (not in the paper): the pair forces are then
 //   equal and opposite, so linear momentum is conserved exactly; they are not central, so
 //   angular momentum is not. A uniform
@@ -64,7 +65,9 @@ enum class CorrectedPairGradient { antisymmetric, collocation, transpose };
 struct StandardCorrectedSphParameters {
   MonaghanViscosityParameters viscosity;
   CorrectedPairGradient pair_gradient = CorrectedPairGradient::antisymmetric;
-  DensityDiffusionParameters diffusion;
+  // On by default (not in the paper): without it the corrected formulations do not survive the
+  // dam break (issue 11; paper/dam_break.md), and on the drop it keeps or improves the error.
+  DensityDiffusionParameters diffusion{.on = true};
   FallbackBlendParameters correction;
 
   /// Declares the keys standard-corrected SPH reads, these values as defaults (no XSPH, eq. 35).
@@ -99,7 +102,7 @@ class StandardCorrectedSph final : public Formulation<Dim> {
 
   StandardCorrectedSph(const SphModel<Dim>& model, const StandardCorrectedSphParameters& p)
       : model_(model), kernel_(model.h), correction_(kernel_, p.correction.blend()),
-        volume_(model.particles()), pr_(model.particles()), viscosity_(p.viscosity, model.h, model.particles()),
+        volume_(model.particles()), pr_(model.particles()), step_volume_(model.particles()), viscosity_(p.viscosity, model.h, model.particles()),
         gradient_(static_cast<std::size_t>(model.particles())), diffusion_(p.diffusion, model) {}
 
   [[nodiscard]] const char* name() const override { return "standard-corrected"; }
@@ -162,6 +165,12 @@ class StandardCorrectedSph final : public Formulation<Dim> {
   [[nodiscard]] std::vector<std::string> counter_names() const override { return correction_counter_names(); }
   [[nodiscard]] std::vector<double> counters() const override { return counters_.values(); }
 
+  bool signal_amplification(const ConstStateView<Dim>& y, const NeighbourList& nl,
+                            std::span<double> amplification) override {
+    correction_amplification(correction_, y, nl, model_.mass, step_volume_, amplification);
+    return true;
+  }
+
   /// The corrected gradient data of every particle from the last evaluation.
   [[nodiscard]] const std::vector<CorrectedGradient<Dim>>& corrected_gradients() const { return gradient_; }
 
@@ -170,6 +179,7 @@ class StandardCorrectedSph final : public Formulation<Dim> {
   Kernel kernel_;
   GradientCorrection<Dim, Kernel> correction_;
   Eigen::VectorXd volume_, pr_;
+  Eigen::VectorXd step_volume_;  // V_j at the time-step rule's state (signal_amplification)
   Viscosity viscosity_;
   std::vector<CorrectedGradient<Dim>> gradient_;
   CorrectionCounters counters_;

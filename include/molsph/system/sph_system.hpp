@@ -55,13 +55,21 @@ class SphSystem final : public OdeSystem {
   }
 
   /// Time-step rule for the fixed-step methods (documented in paper/methods.md):
-  ///   dt = cfl * min_i min( h / (c_i + |v_i|),  sqrt(h / |a_i|) )
-  /// an acoustic CFL condition on the signal speed c + |v| and Monaghan's force condition.
+  ///   dt = cfl * min_i min( h / (A_i (c_i + |v_i|)),  sqrt(h / |a_i|) )
+  /// an acoustic CFL condition on the signal speed c + |v| and Monaghan's force condition, with
+  /// A_i >= 1 the formulation's amplification of the fastest signal at particle i (the norm of
+  /// its gradient correction for the corrected formulations, Formulation::signal_amplification;
+  /// 1 for standard SPH, whose rule is the kernel's own and costs nothing extra). A pure
+  /// function of y: the amplification is computed at y from a neighbour list valid for y.
   [[nodiscard]] double stable_dt(const double* y_data, const double* ydot_data,
                                  double cfl) const override {
     const ConstStateView<Dim> y(layout_, y_data);
     const ConstStateView<Dim> dydt(layout_, ydot_data);
     const double h = model_->h;
+    if (amplification_.size() != static_cast<std::size_t>(y.particles()))
+      amplification_.assign(static_cast<std::size_t>(y.particles()), 1.0);
+    if (formulation_->signal_amplification(y, neighbours_.update(y.x), amplification_))
+      return amplified_stable_dt(y, dydt, cfl);
     // Per-block minima combined in block order. std::min(dt, x) keeps dt unless x < dt, so a
     // NaN candidate is skipped and, among equal candidates (+0 and -0), the first one stays:
     // the block-wise result is the serial loop's, bit for bit, at any thread count.
@@ -71,6 +79,25 @@ class SphSystem final : public OdeSystem {
         const double signal = model_->eos.sound_speed(y.rho[i]) + y.v.col(i).norm();
         const double a = dydt.v.col(i).norm();
         m = std::min(m, h / signal);
+        if (a > 0.0) m = std::min(m, std::sqrt(h / a));
+      }
+      return m;
+    });
+    double dt = std::numeric_limits<double>::infinity();
+    for (const double m : minima) dt = std::min(dt, m);
+    return cfl * dt;
+  }
+
+  /// stable_dt with the amplification A_i of the last signal_amplification().
+  [[nodiscard]] double amplified_stable_dt(const ConstStateView<Dim>& y, const ConstStateView<Dim>& dydt,
+                                           double cfl) const {
+    const double h = model_->h;
+    const auto minima = parallel::per_block<double>(y.particles(), [&](long begin, long end) {
+      double m = std::numeric_limits<double>::infinity();
+      for (long i = begin; i < end; ++i) {
+        const double signal = model_->eos.sound_speed(y.rho[i]) + y.v.col(i).norm();
+        const double a = dydt.v.col(i).norm();
+        m = std::min(m, h / (amplification_[static_cast<std::size_t>(i)] * signal));
         if (a > 0.0) m = std::min(m, std::sqrt(h / a));
       }
       return m;
@@ -123,7 +150,11 @@ class SphSystem final : public OdeSystem {
   std::shared_ptr<const SphModel<Dim>> model_;
   StateLayout<Dim> layout_;
   std::unique_ptr<Formulation<Dim>> formulation_;
-  VerletList<Dim> neighbours_;
+  // The Verlet list is a cache of the search: stable_dt (const) brings it up to date for its
+  // state too, which changes when it is rebuilt but never a result (a reused list gives the
+  // same bits as a fresh one).
+  mutable VerletList<Dim> neighbours_;
+  mutable std::vector<double> amplification_;  // A_i of stable_dt, scratch
   std::vector<std::unique_ptr<BodyForce<Dim>>> forces_;
 };
 
