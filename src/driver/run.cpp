@@ -6,8 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <new>
 #include <limits>
+#include <new>
 #include <nanoflann.hpp>
 #include <system_error>
 #include <utility>
@@ -22,6 +22,7 @@
 #include "molsph/core/error.hpp"
 #include "molsph/system/make_system.hpp"
 #include "molsph/core/sundials_handles.hpp"
+#include "molsph/diagnostics/pressure_probe.hpp"
 #include "molsph/driver/interrupt.hpp"
 #include "molsph/driver/progress.hpp"
 #include "molsph/driver/run_option_table.hpp"
@@ -74,6 +75,7 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
   SceneSetup<D> setup = scene.build(params);  // refuses invalid geometry before any output exists
   const std::vector<long> ids = order_particles(setup, params);  // ids[k]: scene's number of particle k
   const long n = setup.model->particles();
+  const PressureProbes<D> probes(o.probes, o.kernel, setup.model);  // a wrong coordinate count is refused here
   const std::unique_ptr<SphSystem<D>> composed = make_system(setup, choices, params);
   SphSystem<D>& system = *composed;
 
@@ -113,6 +115,7 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
   }
   std::vector<std::string> columns = {"t"};
   for (const auto& c : diag.columns()) columns.push_back(c);
+  for (const auto& c : probes.columns()) columns.push_back(c);
   for (const auto& c : system.formulation().counter_names()) columns.push_back(c);
   for (const char* c : {"steps", "rhs_evaluations", "dt"}) columns.push_back(c);
   std::string series = fmt::format("{}\n", fmt::join(columns, ","));
@@ -215,6 +218,7 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
     const ConstStateView<D> s(system.layout(), y.data());
     std::vector<double> row = {t};
     for (double v : diag.measure(t, s)) row.push_back(v);
+    for (double v : probes.measure(s)) row.push_back(v);
     vtk.write(t, s, *setup.model, setup.boundary, &ids);
     for (double v : system.formulation().counters()) row.push_back(v);
     const IntegratorStats st = integrator->stats();

@@ -7,6 +7,7 @@
 #include <fmt/ranges.h>
 
 #include "molsph/core/error.hpp"
+#include "molsph/diagnostics/pressure_probe.hpp"
 #include "molsph/driver/run_option_table.hpp"
 #include "molsph/io/config_file.hpp"
 
@@ -76,6 +77,13 @@ std::vector<GivenOption> config_options(const std::string& path) {
   }
   const RunOption& set = run_option_of_kind(Kind::assignment);
   for (const auto& a : file.assignments) out.push_back({&set, a});
+  const RunOption& probe = run_option_of_kind(Kind::probes);
+  for (const auto& [name, coords] : file.probes) {
+    check_probe_name(name, fmt::format("{}: [probes]", path));  // before it is joined into NAME=X,Y
+    if (coords.find(';') != std::string::npos)
+      throw InputError(fmt::format("{}: [probes] {}: one point a name, as \"X,Y\" or [X, Y]", path, name));
+    out.push_back({&probe, name + "=" + coords});
+  }
   return out;
 }
 

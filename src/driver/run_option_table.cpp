@@ -4,6 +4,7 @@
 // `default_note` says it where the default depends on the scene or on other options.
 #include "molsph/driver/run_option_table.hpp"
 
+#include <algorithm>
 #include <deque>
 #include <limits>
 #include <string>
@@ -14,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "molsph/core/parameter_set.hpp"
+#include "molsph/diagnostics/pressure_probe.hpp"
 #include "molsph/driver/run_options.hpp"
 #include "molsph/kernel/registry.hpp"
 #include "molsph/neighbour/registry.hpp"
@@ -158,6 +160,21 @@ const std::vector<RunOption>& run_option_table() {
       {.name = "set", .kind = Kind::assignment, .use = kOnCommandLine, .placeholder = "KEY=VALUE",
        .description = "scene or formulation parameter (repeatable)",
        .set = [](RunOptions& o, const std::string& v) { o.assignments.push_back(v); }},
+      {.name = "probe", .kind = Kind::probes, .use = kRun, .placeholder = "NAME=X,Y[,Z]",
+       .description = "pressure probe (repeatable, at most 1000): series.csv column p_NAME, Pa, the\n"
+                      "Shepard-interpolated pressure at the point (0 where no fluid is within 2h);\n"
+                      "as many coordinates as the scene has dimensions; TOML: [probes] NAME = [X, Y]",
+       .set = [](RunOptions& o, const std::string& v) {
+         for (const ProbeSpec& p : parse_probe_list(v, "--probe")) o.probes.push_back(probe_text(p));
+         // By name, as a TOML table is read (toml++ keeps keys sorted): the flags' order and a
+         // [probes] table's give the same columns, and config.toml reruns the same series.csv.
+         const auto name = [](const std::string& s) { return s.substr(0, s.find('=')); };
+         std::stable_sort(o.probes.begin(), o.probes.end(),
+                          [&](const std::string& a, const std::string& b) { return name(a) < name(b); });
+       },
+       .get = [](const RunOptions& o) {
+         return o.probes.empty() ? std::nullopt : std::optional(fmt::format("{}", fmt::join(o.probes, ";")));
+       }},
       {.name = "config", .kind = Kind::config, .use = kOnCommandLine, .placeholder = "FILE",
        .description = "TOML file (regular, at most 1 MiB): top-level KEY = VALUE as --set, a [run] table with\n"
                       "the options here (scene, formulation, integrator, dt, t_end, ...); flags override it.\n"

@@ -10,6 +10,7 @@
 
 #include "molsph/core/error.hpp"
 #include "molsph/core/parameter_set.hpp"
+#include "molsph/diagnostics/pressure_probe.hpp"
 #include "molsph/driver/run_option_table.hpp"
 #include "molsph/integrator/registry.hpp"
 #include "molsph/io/json_writer.hpp"
@@ -72,6 +73,11 @@ std::string normalised_value(const RunOption& o, const std::string& text) {
     case Kind::flag:
       if (text != "on" && text != "off") throw InputError(fmt::format("{} must be on or off, got '{}'", flag(o), text));
       return text;
+    case Kind::probes: {  // the whole list, so that a duplicate across --probe flags is refused too
+      std::vector<std::string> specs;
+      for (const ProbeSpec& p : parse_probe_list(text, flag(o))) specs.push_back(probe_text(p));
+      return fmt::format("{}", fmt::join(specs, ";"));
+    }
     case Kind::text:
     case Kind::assignment:
     case Kind::config: return text;

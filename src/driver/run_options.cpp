@@ -11,6 +11,7 @@
 #include <fmt/ranges.h>
 
 #include "molsph/core/error.hpp"
+#include "molsph/diagnostics/pressure_probe.hpp"
 #include "molsph/driver/run_option_table.hpp"
 #include "molsph/integrator/registry.hpp"
 #include "molsph/io/json_writer.hpp"
@@ -122,9 +123,16 @@ std::string resolved_config(const RunOptions& resolved, const ParameterSet& para
     out += p.kind == ParameterSet::Kind::choice ? fmt::format("{} = {}\n", p.key, JsonObject::quote(p.value))
                                                 : fmt::format("{} = {}\n", p.key, p.value);
   out += "\n[run]\n";
-  for (const auto& [key, text] : recorded_options(resolved))
-    if (!text.empty()) out += fmt::format("{} = {}\n", key, toml_value(*find_run_option(key), text));
-  return out;
+  std::string probes;  // the probe option's list, as its own [probes] table: NAME = [X, Y]
+  for (const auto& [key, text] : recorded_options(resolved)) {
+    if (text.empty()) continue;
+    const RunOption& option = *find_run_option(key);
+    if (option.kind != RunOption::Kind::probes) out += fmt::format("{} = {}\n", key, toml_value(option, text));
+    else
+      for (const ProbeSpec& p : parse_probe_list(text, key))
+        probes += fmt::format("{} = [{}]\n", p.name, fmt::join(p.at, ", "));  // shortest round-trip numbers
+  }
+  return probes.empty() ? out : out + "\n[probes]\n" + probes;
 }
 
 // Every recorded option, "" for one unset, so that a forged value always has a field to be

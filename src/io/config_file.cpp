@@ -42,6 +42,24 @@ ConfigFile parse_config(std::string_view text, const std::string& source) {
         std::replace(flag.begin(), flag.end(), '_', '-');
         config.run_options.emplace_back(flag, scalar_text(rnode, fmt::format("{}: [run] {}", source, rkey.str())));
       }
+    } else if (k == "probes") {
+      const auto* probes = node.as_table();
+      if (!probes) throw InputError(fmt::format("{}: 'probes' must be a table ([probes] NAME = [X, Y])", source));
+      for (auto&& [name, pnode] : *probes) {
+        const std::string where = fmt::format("{}: [probes] {}", source, name.str());
+        std::string coords;
+        if (const auto* list = pnode.as_array()) {
+          for (auto&& c : *list) {
+            if (!c.is_number()) throw InputError(fmt::format("{}: expected an array of numbers [X, Y] or [X, Y, Z]", where));
+            coords += (coords.empty() ? "" : ",") + scalar_text(c, where);
+          }
+        } else if (const auto* s = pnode.as_string()) {
+          coords = s->get();
+        } else {
+          throw InputError(fmt::format("{}: expected an array of numbers [X, Y] or [X, Y, Z]", where));
+        }
+        config.probes.emplace_back(std::string(name.str()), coords);
+      }
     } else {
       config.assignments.push_back(k + "=" + scalar_text(node, fmt::format("{}: {}", source, k)));
     }

@@ -1,6 +1,7 @@
 // One simulation run, from resolved options to the files in the output folder:
 //   summary.json  status, statistics, the scene's error measures, the resolved parameters
-//   series.csv    t, the scene's measures and the formulation's counters at each output time
+//   series.csv    t, the scene's measures, the pressure probes (p_NAME, --probe) and the
+//                 formulation's counters at each output time
 //   final.csv     id,x,y,vx,vy,rho,p,m for every fluid particle at t_reached
 //   particles.pvd, vtk/particles_NNNNNN.vtp  ParaView files at every output (unless --vtk off)
 //   checkpoint    the state and all a run needs to continue (driver/checkpoint.hpp), every
@@ -46,6 +47,9 @@ struct RunOptions {
   std::optional<double> output_every;
   std::filesystem::path output = "molsph-output";
   std::vector<std::string> assignments;  // --set KEY=VALUE, in order
+  // --probe NAME=X,Y[,Z]: pressure probes, each in normal text (diagnostics/pressure_probe.hpp),
+  // in order; series.csv gets a column p_NAME per probe. None: no probe is evaluated.
+  std::vector<std::string> probes;
   int threads = 1;
   bool quiet = false;
   bool vtk = true;  // --vtk on|off: DIR/particles.pvd + DIR/vtk/*.vtp at every output

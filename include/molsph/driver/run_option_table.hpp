@@ -32,6 +32,8 @@ struct RunOption {
     flag,        // no value on the command line; on | off in TOML
     assignment,  // --set KEY=VALUE: a scene or formulation parameter, repeatable
     config,      // --config FILE: read before the flags, which override it
+    probes,      // --probe NAME=X,Y[,Z], repeatable: each adds probes (diagnostics/pressure_probe.hpp);
+                 // the recorded text joins them with ';', a [probes] table in TOML
   };
   /// The step control an option belongs to: one of the three modes, the adaptive settings, none.
   enum class Step { none, fixed, cfl, adaptive, adaptive_setting };

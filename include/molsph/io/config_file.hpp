@@ -20,6 +20,9 @@ struct ConfigFile {
   // a flag would take it (a boolean as on/off). TOML keys are unique: order is immaterial.
   std::vector<std::pair<std::string, std::string>> run_options;
   std::vector<std::string> assignments;  // top-level KEY=VALUE (TOML keys are unique: order is immaterial)
+  // [probes] NAME = [X, Y(, Z)] (or NAME = "X,Y"): NAME -> "X,Y" (TOML keys are unique; the
+  // driver orders probes by name); the driver checks names and coordinates as --probe NAME=X,Y.
+  std::vector<std::pair<std::string, std::string>> probes;
 };
 
 /// Parses TOML text; throws InputError naming the source, line and problem.
