@@ -134,8 +134,9 @@ class DamBreakScene : public SceneOf<2> {
   [[nodiscard]] double default_t_end() const override;
   void declare_parameters(ParameterSet& p) const override;
   [[nodiscard]] SceneSetup<2> build(const ParameterSet& p) const override;
-  /// The geometry the parameters describe (validated).
-  [[nodiscard]] DamBreakGeometry geometry(const ParameterSet& p) const;
+  /// The geometry the parameters describe (validated). Virtual: the hydrostatic column
+  /// (scene/hydrostatic_column.hpp) builds the same tank with its own keys.
+  [[nodiscard]] virtual DamBreakGeometry geometry(const ParameterSet& p) const;
 
  private:
   bool slope_;
