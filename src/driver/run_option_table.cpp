@@ -162,8 +162,9 @@ const std::vector<RunOption>& run_option_table() {
        .set = [](RunOptions& o, const std::string& v) { o.assignments.push_back(v); }},
       {.name = "probe", .kind = Kind::probes, .use = kRun, .placeholder = "NAME=X,Y[,Z]",
        .description = "pressure probe (repeatable, at most 1000): series.csv column p_NAME, Pa, the\n"
-                      "Shepard-interpolated pressure at the point (0 where no fluid is within 2h);\n"
-                      "as many coordinates as the scene has dimensions; TOML: [probes] NAME = [X, Y]",
+                      "Shepard-interpolated pressure at the point; 0 where dry (no fluid within 2h, or\n"
+                      "only at the rim: sum V_j W < 0.05); as many coordinates as the scene has\n"
+                      "dimensions; TOML: [probes] NAME = [X, Y]",
        .set = [](RunOptions& o, const std::string& v) {
          for (const ProbeSpec& p : parse_probe_list(v, "--probe")) o.probes.push_back(probe_text(p));
          // By name, as a TOML table is read (toml++ keeps keys sorted): the flags' order and a

@@ -69,6 +69,15 @@ const std::pair<std::string, std::string> kBadInput[] = {
     {"run elliptical-drop --checkpoint-every 0", "--checkpoint-every must be positive, got 0"},
     {"run elliptical-drop --checkpoint-every -1e-3", "--checkpoint-every must be positive, got -1e-3"},
     {"run elliptical-drop --checkpoint-every inf", "--checkpoint-every: 'inf' is not a finite number"},
+    {"run elliptical-drop --probe a", "--probe 'a' has no '='"},
+    {"run elliptical-drop --probe =0,0", "empty probe name"},
+    {"run elliptical-drop --probe a.b=0,0", "probe name 'a.b' must be letters, digits and '_' only"},
+    {"run elliptical-drop --probe a=0,0 --probe a=1,1", "duplicate probe name 'a'"},
+    {"run elliptical-drop --probe a=0,0,0", "--probe 'a' has 3 coordinates; the scene is 2-dimensional"},
+    {"run elliptical-drop --probe a=0", "--probe 'a' has 1 coordinates: give 2 (X,Y) or 3 (X,Y,Z)"},
+    {"run elliptical-drop --probe a=0,nan", "--probe 'a' coordinate: 'nan' is not a finite number"},
+    {"run elliptical-drop --probe a=0,-inf", "'-inf' is not a finite number"},
+    {"run elliptical-drop --probe a=0,1e999", "'1e999' overflows"},
     {"frobnicate", "unknown command"},
 };
 
@@ -129,6 +138,40 @@ BOOST_AUTO_TEST_CASE(resolved_config_reruns_exactly) {
   BOOST_TEST(summary.find("fixed dt = 1e-05 s") != std::string::npos);
   BOOST_TEST(summary.find("\"alpha\": \"0.1\"") != std::string::npos);
   BOOST_TEST(summary.find("bogacki-shampine") != std::string::npos);  // kept from the file
+}
+
+// Probes: a column p_NAME each, ordered by name; config.toml records them as a [probes] table
+// that reruns the same series.csv; a --config file's [probes] table is read the same way.
+BOOST_AUTO_TEST_CASE(probes_add_series_columns_and_rerun_from_config) {
+  const std::string a = kOut + "_probes_a", b = kOut + "_probes_b", c = kOut + "_probes_c";
+  const std::string run = "run hydrostatic-column --set dx=0.1 --t-end 0.02 --output-every 0.01 --vtk off --quiet ";
+  BOOST_TEST(molsph_cli(run + "--probe top=0.5,1.9 --probe floor=0.5,0.1 --output " + a).status == 0);
+  auto read = [](const std::string& p) {
+    std::ifstream f(p);
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  };
+  const std::string series = read(a + "/series.csv");
+  BOOST_TEST(series.find(",max_speed,p_floor,p_top,") != std::string::npos, series.substr(0, series.find('\n')));
+  const std::string config = read(a + "/config.toml");
+  BOOST_TEST(config.find("\n[probes]\nfloor = [0.5, 0.1]\ntop = [0.5, 1.9]\n") != std::string::npos, config);
+  BOOST_TEST(read(a + "/summary.json").find("\"probe\": \"floor=0.5,0.1;top=0.5,1.9\"") != std::string::npos);
+  BOOST_TEST(molsph_cli("run --config " + a + "/config.toml --output " + b).status == 0);
+  BOOST_TEST(read(b + "/series.csv") == series);
+  // A hand-written table: arrays or "X,Y" strings, in any order; a bad one names the key.
+  const std::string toml = kOut + "_probes.toml";
+  std::ofstream(toml) << "dx = 0.1\n[run]\nscene = \"hydrostatic-column\"\n[probes]\ntop = \"0.5,1.9\"\n"
+                         "floor = [0.5, 0.1]\n";
+  const Result r = molsph_cli("run --config " + toml + " --t-end 0.02 --output-every 0.01 --vtk off --quiet --output " + c);
+  BOOST_TEST(r.status == 0, r.output);
+  BOOST_TEST(read(c + "/series.csv").substr(0, 200) == series.substr(0, 200));
+  std::ofstream(toml) << "[run]\nscene = \"hydrostatic-column\"\n[probes]\n\"a b\" = [0.5, 0.1]\n";
+  const Result bad = molsph_cli("run --config " + toml + " --output " + c + "_bad");
+  BOOST_TEST(bad.status == 2);
+  BOOST_TEST(bad.output.find("[probes]: probe name 'a b' must be letters") != std::string::npos, bad.output);
+  std::ofstream(toml) << "[run]\nscene = \"hydrostatic-column\"\n[probes]\na = [0.5, true]\n";
+  const Result bad2 = molsph_cli("run --config " + toml + " --output " + c + "_bad");
+  BOOST_TEST(bad2.status == 2);
+  BOOST_TEST(bad2.output.find("[probes] a: expected an array of numbers") != std::string::npos, bad2.output);
 }
 
 // SIGTERM during a run: the step under way finishes, every output is written whole with

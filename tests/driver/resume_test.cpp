@@ -42,6 +42,7 @@ struct Case {
   bool sundials;          // counts one more evaluation per resume
   const char* formulation = "standard";
   bool vtk = false;
+  const char* probes = nullptr;  // --probe, ';'-joined: the p_NAME columns must resume bit for bit too
 };
 
 std::ostream& operator<<(std::ostream& os, const Case& c) { return os << c.name; }
@@ -56,6 +57,8 @@ const Case kFixedStep[] = {
     {"dormand_prince_erkstep_cfl", "elliptical-drop", "dormand-prince", StepControl::Mode::cfl, 0.3, true},
     {"heun_euler_arkstep_cfl", "elliptical-drop", "heun-euler", StepControl::Mode::cfl, 0.3, true},
     {"dam_break_slope", "dam-break-slope", "modified-euler", StepControl::Mode::cfl, 0.3, false},
+    {"hydrostatic_column_probes", "hydrostatic-column", "modified-euler", StepControl::Mode::cfl, 0.3, false,
+     "standard", false, "floor=0.5,0.1;top=0.5,1.95"},
 };
 
 RunOptions options(const Case& c, const fs::path& dir) {
@@ -75,6 +78,10 @@ RunOptions options(const Case& c, const fs::path& dir) {
   // 20 outputs, not the default 100: a run's time here is mostly the fsync of each output.
   o.output_every = (std::string(c.scene) == "elliptical-drop" ? 0.008 : 0.4) / 20.0;
   o.vtk = c.vtk;
+  if (c.probes) {
+    std::stringstream list(c.probes);
+    for (std::string probe; std::getline(list, probe, ';');) o.probes.push_back(probe);
+  }
   o.quiet = true;
   o.output = dir;
   return o;
@@ -141,6 +148,7 @@ BOOST_DATA_TEST_CASE(fixed_step_resume_is_bit_identical, bdata::make(kFixedStep)
     const auto sa = csv_rows(read_file(a / "series.csv")), sd = csv_rows(read_file(d / "series.csv"));
     BOOST_REQUIRE_EQUAL(sa.size(), sd.size());
     const std::size_t evaluations = sa[0].size() - 2;  // ...,steps,rhs_evaluations,dt
+    if (c.probes) BOOST_TEST(std::count(sd[0].begin(), sd[0].end(), "p_floor") == 1, d << ": no p_floor column");
     BOOST_REQUIRE(sa[0][evaluations] == "rhs_evaluations");
     for (std::size_t i = 0; i < sa.size(); ++i) {
       BOOST_REQUIRE_EQUAL(sa[i].size(), sd[i].size());

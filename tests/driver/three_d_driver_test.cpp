@@ -6,6 +6,7 @@
 // particle orders, final.csv's x,y,z columns, the VTK points and gravity along -z.
 #include <boost/test/unit_test.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "../support/run_outputs.hpp"
+#include "molsph/core/error.hpp"
 #include "molsph/driver/run.hpp"
 #include "molsph/physics/gravity.hpp"
 #include "molsph/scene/scene.hpp"
@@ -168,6 +170,41 @@ BOOST_AUTO_TEST_CASE(a_stretching_cube_keeps_zero_momentum) {
   }
   BOOST_TEST(scale > 0.0);
   BOOST_TEST(momentum.norm() <= 1e-10 * scale);
+}
+
+// Pressure probes in 3-D take X,Y,Z (the driver is dimension-free: the count must be the scene's).
+// The stretching cube's pressure is not uniform at t_end; the Shepard reading is a convex
+// combination of the particles' pressures (positive weights, normalised), so the wet centre
+// probe lies within final.csv's range of p and is not 0 there; the far probe is dry: 0.
+BOOST_AUTO_TEST_CASE(probes_take_three_coordinates_in_three_d) {
+  RunOptions o = cube_run("molsph_three_d_probes", {"stretch=5"});
+  o.probes = {"centre=0,0,0.05", "far=5,5,5"};
+  const RunResult r = run_simulation(o);
+  BOOST_TEST_REQUIRE(r.status == "ok", r.message);
+  std::vector<std::string> series_header;
+  const auto series = read_series(o.output / "series.csv", series_header);
+  const auto column = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(series_header.begin(), series_header.end(), name) - series_header.begin());
+  };
+  BOOST_REQUIRE(column("p_centre") < series_header.size());
+  BOOST_REQUIRE(column("p_far") == column("p_centre") + 1);
+  std::string header;
+  const auto rows = final_rows(o.output / "final.csv", header);
+  double lo = rows[0][8], hi = rows[0][8];
+  for (const auto& row : rows) {
+    lo = std::min(lo, row[8]);
+    hi = std::max(hi, row[8]);
+  }
+  const double centre = series.back()[column("p_centre")];
+  BOOST_TEST(lo < hi);
+  BOOST_TEST(centre >= lo);
+  BOOST_TEST(centre <= hi);
+  BOOST_TEST(centre != 0.0);
+  for (const auto& row : series) BOOST_TEST(row[column("p_far")] == 0.0);
+  RunOptions two = cube_run("molsph_three_d_probes_2d", {});
+  two.probes = {"c=0,0"};
+  BOOST_CHECK_THROW(run_simulation(two), InputError);
+  BOOST_TEST(!fs::exists(two.output));
 }
 
 BOOST_AUTO_TEST_SUITE_END()

@@ -143,6 +143,46 @@ BOOST_AUTO_TEST_CASE(help_ranges_are_the_enforced_ones) {
           "out of the integer range", d / "x");
 }
 
+// Probes (issue 11 item 5): every malformed --probe or [probes] entry is refused in one line,
+// exit 2, before anything is written; 1000 probes are accepted, 1001 refused.
+BOOST_AUTO_TEST_CASE(bad_probes_are_refused) {
+  const fs::path d = scratch("probes");
+  const std::string run = "run hydrostatic-column --set dx=0.1 --output " + (d / "x").string() + " ";
+  refused(run + "--probe floor", "--probe 'floor' has no '='", d / "x");
+  refused(run + "--probe =0.5,0.1", "empty probe name", d / "x");
+  refused(run + "--probe p.1=0.5,0.1", "probe name 'p.1' must be letters, digits and '_' only", d / "x");
+  refused(run + "--probe a=0.5,0.1 --probe a=0.5,0.2", "duplicate probe name 'a'", d / "x");
+  refused(run + "--probe a=0.5,0.1,0", "--probe 'a' has 3 coordinates; the scene is 2-dimensional: give NAME=X,Y",
+          d / "x");
+  refused(run + "--probe a=0.5", "has 1 coordinates", d / "x");
+  refused(run + "--probe a=0.5,", "'' is not a finite number", d / "x");
+  refused(run + "--probe a=0.5,NaN", "'NaN' is not a finite number", d / "x");
+  refused(run + "--probe a=infinity,1", "'infinity' is not a finite number", d / "x");
+  refused(run + "--probe a=0x1p3,1", "'0x1p3' is not a finite number", d / "x");
+  std::string many;
+  for (int k = 0; k < 1001; ++k) many += fmt::format(" --probe p{}=0.5,0.1", k);
+  refused(run + many, "1001 probes, more than the limit of 1000", d / "x");
+  // A [probes] table: a name TOML quotes but --probe refuses, a table of the wrong type, a
+  // string with two points, a value of the wrong type.
+  for (const auto& [table, why] : std::vector<std::pair<std::string, std::string>>{
+           {"[probes]\n\"a-b\" = [0.5, 0.1]\n", "[probes]: probe name 'a-b' must be letters"},
+           {"probes = 3\n", "'probes' must be a table"},
+           {"[probes]\na = \"0.5,0.1;b=1,1\"\n", "[probes] a: one point a name"},
+           {"[probes]\na = 0.5\n", "[probes] a: expected an array of numbers"},
+           {"[probes]\na = [0.5, \"0.1\"]\n", "[probes] a: expected an array of numbers"},
+           {"[probes]\na = [0.5, 0.1, 1, 2]\n", "--probe 'a' has 4 coordinates"},
+           {"[probes]\na = [0.5, nan]\n", "'nan' is not a finite number"}}) {
+    std::ofstream(d / "p.toml") << table << "[run]\nscene = \"hydrostatic-column\"\n";
+    refused("run --config " + (d / "p.toml").string() + " --output " + (d / "x").string(), why, d / "x");
+  }
+  // The cap itself is accepted: 1000 probes of a tiny run (one output interval).
+  std::string cap;
+  for (int k = 0; k < 1000; ++k) cap += fmt::format(" --probe p{}=0.5,{}", k, 0.001 * k);
+  const Outcome r = cli(run + "--t-end 0.002 --output-every 0.002 --vtk off --quiet" + cap, 60.0);  // ~0.1 s
+  BOOST_TEST(r.status == 0, r.output);
+  check_folder(d / "x");
+}
+
 // Row 3 (threads): more threads than the hardware runs are capped with a note, 1025 refused.
 BOOST_AUTO_TEST_CASE(threads_above_the_hardware_are_capped) {
   const fs::path d = scratch("threads");
