@@ -124,4 +124,33 @@ BOOST_AUTO_TEST_CASE(the_checkpoint_record_reads_back) {
   }
 }
 
+// --probe: repeatable, normalised, ordered by name; a duplicate across flags is refused once the
+// list is checked (validate_options: as for a run); config.toml writes a [probes] table that
+// reads back as the same options, and the checkpoint record decodes to the same list.
+BOOST_AUTO_TEST_CASE(probes_are_one_list_in_every_record) {
+  const RunOptions o = parsed({"run", "hydrostatic-column", "--probe", "top=0.50,1.9", "--probe", "floor=5e-1,0.05"});
+  BOOST_TEST((o.probes == std::vector<std::string>{"floor=0.5,0.05", "top=0.5,1.9"}));
+  StepControl step = o.step;
+  step.min_dt = 1e-9 * 2.0;  // as the driver resolves it
+  const RunOptions r = resolved_options(o, step, 2.0, 0.02);
+  const ParameterSet none;
+  const std::string config = resolved_config(r, none);
+  BOOST_TEST(config.ends_with("\n[probes]\nfloor = [0.5, 0.05]\ntop = [0.5, 1.9]\n"), config);
+  BOOST_TEST(config.find("probe =") == std::string::npos, config);
+  const auto toml = write_toml("molsph_table_probes.toml", config);
+  const RunOptions again = parsed({"run", "--config", toml.string()});
+  BOOST_TEST((again.probes == o.probes));
+  Checkpoint c;
+  c.options = encode_options(r, none);
+  BOOST_TEST((decode_options(c, "test").probes == o.probes));
+  const RunOptions twice = parsed({"run", "x", "--probe", "a=0,0", "--probe", "a=1,1"});
+  try {
+    validate_options(twice, 1.0, 0.01);
+    BOOST_FAIL("a duplicate probe name must be refused");
+  } catch (const InputError& e) {
+    BOOST_TEST(std::string(e.what()) == "--probe: duplicate probe name 'a'");
+  }
+  BOOST_TEST(message_of({"run", "x", "--probe", "a=0,0;b"}) == "--probe 'b' has no '=': give NAME=X,Y (2-D) or NAME=X,Y,Z (3-D)");
+}
+
 BOOST_AUTO_TEST_SUITE_END()
