@@ -47,16 +47,17 @@ ConfigFile parse_config(std::string_view text, const std::string& source) {
       if (!probes) throw InputError(fmt::format("{}: 'probes' must be a table ([probes] NAME = [X, Y])", source));
       for (auto&& [name, pnode] : *probes) {
         const std::string where = fmt::format("{}: [probes] {}", source, name.str());
+        const InputError not_a_point(fmt::format("{}: expected an array of numbers [X, Y] or [X, Y, Z]", where));
         std::string coords;
         if (const auto* list = pnode.as_array()) {
           for (auto&& c : *list) {
-            if (!c.is_number()) throw InputError(fmt::format("{}: expected an array of numbers [X, Y] or [X, Y, Z]", where));
+            if (!c.is_number()) throw not_a_point;
             coords += (coords.empty() ? "" : ",") + scalar_text(c, where);
           }
         } else if (const auto* s = pnode.as_string()) {
           coords = s->get();
         } else {
-          throw InputError(fmt::format("{}: expected an array of numbers [X, Y] or [X, Y, Z]", where));
+          throw not_a_point;
         }
         config.probes.emplace_back(std::string(name.str()), coords);
       }

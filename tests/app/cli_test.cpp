@@ -161,7 +161,8 @@ BOOST_AUTO_TEST_CASE(probes_add_series_columns_and_rerun_from_config) {
   const std::string toml = kOut + "_probes.toml";
   std::ofstream(toml) << "dx = 0.1\n[run]\nscene = \"hydrostatic-column\"\n[probes]\ntop = \"0.5,1.9\"\n"
                          "floor = [0.5, 0.1]\n";
-  const Result r = molsph_cli("run --config " + toml + " --t-end 0.02 --output-every 0.01 --vtk off --quiet --output " + c);
+  const Result r =
+      molsph_cli("run --config " + toml + " --t-end 0.02 --output-every 0.01 --vtk off --quiet --output " + c);
   BOOST_TEST(r.status == 0, r.output);
   BOOST_TEST(read(c + "/series.csv").substr(0, 200) == series.substr(0, 200));
   std::ofstream(toml) << "[run]\nscene = \"hydrostatic-column\"\n[probes]\n\"a b\" = [0.5, 0.1]\n";

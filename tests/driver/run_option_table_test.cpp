@@ -150,7 +150,8 @@ BOOST_AUTO_TEST_CASE(probes_are_one_list_in_every_record) {
   } catch (const InputError& e) {
     BOOST_TEST(std::string(e.what()) == "--probe: duplicate probe name 'a'");
   }
-  BOOST_TEST(message_of({"run", "x", "--probe", "a=0,0;b"}) == "--probe 'b' has no '=': give NAME=X,Y (2-D) or NAME=X,Y,Z (3-D)");
+  BOOST_TEST(message_of({"run", "x", "--probe", "a=0,0;b"}) ==
+             "--probe 'b' has no '=': give NAME=X,Y (2-D) or NAME=X,Y,Z (3-D)");
 }
 
 BOOST_AUTO_TEST_SUITE_END()

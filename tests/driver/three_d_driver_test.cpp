@@ -184,7 +184,8 @@ BOOST_AUTO_TEST_CASE(probes_take_three_coordinates_in_three_d) {
   std::vector<std::string> series_header;
   const auto series = read_series(o.output / "series.csv", series_header);
   const auto column = [&](const std::string& name) {
-    return static_cast<std::size_t>(std::find(series_header.begin(), series_header.end(), name) - series_header.begin());
+    const auto at = std::find(series_header.begin(), series_header.end(), name);
+    return static_cast<std::size_t>(at - series_header.begin());
   };
   BOOST_REQUIRE(column("p_centre") < series_header.size());
   BOOST_REQUIRE(column("p_far") == column("p_centre") + 1);

@@ -1,6 +1,6 @@
 // Pressure probes (issue 11 item 5): the fluid's pressure at fixed points, written to series.csv
 // as p_NAME (Pa) at every output. A probe is the Shepard (zeroth-order normalised) SPH
-// interpolant of the particle pressures (Shepard 1968; Randles and Libersky 1996, eq. 2.8):
+// interpolant of the particle pressures (Shepard 1968; its use in SPH: Randles and Libersky 1996):
 //
 //   p(x) = sum_j p_j V_j W(x - x_j) / sum_j V_j W(x - x_j),   V_j = m_j / rho_j,  p_j = p(rho_j),
 //

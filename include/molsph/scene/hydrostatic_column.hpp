@@ -5,8 +5,8 @@
 // density of the dam break, and should stay at rest with p(y) = rho0 g (H - y) to the
 // compressibility's first order. Its measures are the dam break's plus max_speed, the largest
 // particle speed at each output (series.csv), and largest_speed, the largest over the outputs
-// (summary.json): a column at rest moves only by its numerical errors. Keys: those of the dam break except tank_length (it is
-// column_width) and the slope's; tank_height defaults to 2 H.
+// (summary.json): a column at rest moves only by its numerical errors. Keys: those of the dam
+// break except tank_length (it is column_width) and the slope's; tank_height defaults to 2 H.
 #pragma once
 
 #include <string>
