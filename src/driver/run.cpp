@@ -76,6 +76,10 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
   const long n = setup.model->particles();
   const std::unique_ptr<SphSystem<D>> composed = make_system(setup, choices, params);
   SphSystem<D>& system = *composed;
+  // dE/dt at each output, for scenes that report it: a second formulation of its own, so the
+  // integration, its counters and its neighbour lists are those of a run without it.
+  const std::unique_ptr<EnergyRateProbe<D>> energy_probe =
+      setup.diagnostics->measures_energy_rate() ? make_energy_rate_probe(system, choices, params) : nullptr;
 
   SundialsContext ctx;
   SerialVector y(system.size(), ctx);
@@ -214,7 +218,8 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
   auto record = [&](double t) {
     const ConstStateView<D> s(system.layout(), y.data());
     std::vector<double> row = {t};
-    for (double v : diag.measure(t, s)) row.push_back(v);
+    const double energy_rate = energy_probe ? energy_probe->measure(system, t, y.data()) : std::nan("");
+    for (double v : diag.measure(t, s, energy_rate)) row.push_back(v);
     vtk.write(t, s, *setup.model, setup.boundary, &ids);
     for (double v : system.formulation().counters()) row.push_back(v);
     const IntegratorStats st = integrator->stats();

@@ -193,12 +193,12 @@ EnergyScale DamBreakDiagnostics::energy_scale(const ConstStateView<2>& y0) const
 
 std::vector<std::string> DamBreakDiagnostics::columns() const {
   std::vector<std::string> c = {"T", "front", "Z", "column_height", "eta", "kinetic_energy", "potential_energy",
-                                "wall_energy", "internal_energy", "penetrated", "escaped"};
+                                "wall_energy", "internal_energy", "energy_rate", "penetrated", "escaped"};
   if (g_.slope) c.emplace_back("runup");
   return c;
 }
 
-std::vector<double> DamBreakDiagnostics::measure(double t, const ConstStateView<2>& y) {
+std::vector<double> DamBreakDiagnostics::measure(double t, const ConstStateView<2>& y, double energy_rate) {
   const auto& m = model_->mass;
   const double dx = g_.dx;
   double front = 0.0, column = 0.0, runup = 0.0, ke = 0.0, pe = 0.0, ie = 0.0;
@@ -220,11 +220,12 @@ std::vector<double> DamBreakDiagnostics::measure(double t, const ConstStateView<
   const double L = g_.column_width;
   const double T = t * std::sqrt(2.0 * gravity_ / L);
   last_ = {T, front, front / L, column, column / g_.column_height, ke, pe, wall_.potential_energy(y, m), ie,
-           static_cast<double>(penetrated), static_cast<double>(escaped)};
+           energy_rate, static_cast<double>(penetrated), static_cast<double>(escaped)};
   if (g_.slope) last_.push_back(runup);
   max_penetrated_ = std::max(max_penetrated_, static_cast<double>(penetrated));
   max_escaped_ = std::max(max_escaped_, static_cast<double>(escaped));
   max_runup_ = std::max(max_runup_, runup);
+  max_energy_rate_ = std::max(max_energy_rate_, energy_rate);  // NaN (no rate measured) leaves it
   // The front "reaches the far wall" when it is within one spacing of it (the particle's own
   // half-width plus the gap the wall force keeps): the end of the validation range.
   if (t_far_wall_ < 0.0 && !g_.slope && front >= g_.tank_length - dx) t_far_wall_ = T;
@@ -244,27 +245,29 @@ std::vector<std::pair<std::string, double>> DamBreakDiagnostics::summary() const
                      {"Z", last_[2]},
                      {"eta", last_[4]},
                      {"max_penetrated", max_penetrated_},
-                     {"max_escaped", max_escaped_}});
+                     {"max_escaped", max_escaped_}, {"max_energy_rate", max_energy_rate_}});
   if (g_.slope) s.emplace_back("max_runup", max_runup_);
   if (!g_.slope) s.emplace_back("T_front_at_far_wall", t_far_wall_);
   return s;
 }
 
 std::vector<double> DamBreakDiagnostics::running_state() const {
-  std::vector<double> s = {max_penetrated_, max_escaped_, max_runup_, t_far_wall_};
+  std::vector<double> s = {max_penetrated_, max_escaped_, max_runup_, t_far_wall_, max_energy_rate_};
   s.insert(s.end(), last_.begin(), last_.end());
   return s;
 }
 
 void DamBreakDiagnostics::restore_running_state(const std::vector<double>& s) {
-  if (s.size() != 4 && s.size() != 4 + columns().size())
-    throw InputError(fmt::format("checkpoint carries {} dam-break diagnostics, expected 4 or {}", s.size(),
-                                 4 + columns().size()));
+  constexpr std::size_t kMaxima = 5;
+  if (s.size() != kMaxima && s.size() != kMaxima + columns().size())
+    throw InputError(fmt::format("checkpoint carries {} dam-break diagnostics, expected {} or {}", s.size(), kMaxima,
+                                 kMaxima + columns().size()));
   max_penetrated_ = s[0];
   max_escaped_ = s[1];
   max_runup_ = s[2];
   t_far_wall_ = s[3];
-  last_.assign(s.begin() + 4, s.end());
+  max_energy_rate_ = s[4];
+  last_.assign(s.begin() + kMaxima, s.end());
 }
 
 // ---- scenes ------------------------------------------------------------------------------------

@@ -62,7 +62,7 @@ class DropDiagnostics final : public SceneDiagnostics<2> {
     return {"a", "b", "ab", "a_exact", "b_exact", "a_extent", "b_extent", "kinetic_energy", "a_error", "ab_error"};
   }
 
-  std::vector<double> measure(double t, const ConstStateView<2>& y) override {
+  std::vector<double> measure(double t, const ConstStateView<2>& y, double) override {
     const Eigen::VectorXd& mass = model_->mass;
     const double xx = (y.x.row(0).array().square().matrix() * mass)(0);
     const double yy = (y.x.row(1).array().square().matrix() * mass)(0);

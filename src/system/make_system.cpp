@@ -37,6 +37,14 @@ std::unique_ptr<SphSystem<Dim>> make_system(SceneSetup<Dim>& setup, const System
 }
 
 template <int Dim>
+std::unique_ptr<EnergyRateProbe<Dim>> make_energy_rate_probe(const SphSystem<Dim>& system, const SystemChoices& choices,
+                                                             const ParameterSet& parameters) {
+  return std::make_unique<EnergyRateProbe<Dim>>(
+      make_formulation<Dim>(choices.formulation, choices.kernel, system.model(), parameters),
+      make_neighbour_search<Dim>(choices.neighbour_search), system.neighbour_lists().radius());
+}
+
+template <int Dim>
 void load_initial_state(const SceneSetup<Dim>& setup, const StateLayout<Dim>& layout, double* y) {
   StateView<Dim> s(layout, y);
   s.v = setup.v;
@@ -50,6 +58,10 @@ template std::unique_ptr<Formulation<3>> make_formulation<3>(const std::string&,
                                                              const SphModel<3>&, const ParameterSet&);
 template std::unique_ptr<SphSystem<2>> make_system<2>(SceneSetup<2>&, const SystemChoices&, const ParameterSet&);
 template std::unique_ptr<SphSystem<3>> make_system<3>(SceneSetup<3>&, const SystemChoices&, const ParameterSet&);
+template std::unique_ptr<EnergyRateProbe<2>> make_energy_rate_probe<2>(const SphSystem<2>&, const SystemChoices&,
+                                                                      const ParameterSet&);
+template std::unique_ptr<EnergyRateProbe<3>> make_energy_rate_probe<3>(const SphSystem<3>&, const SystemChoices&,
+                                                                      const ParameterSet&);
 template void load_initial_state<2>(const SceneSetup<2>&, const StateLayout<2>&, double*);
 template void load_initial_state<3>(const SceneSetup<3>&, const StateLayout<3>&, double*);
 

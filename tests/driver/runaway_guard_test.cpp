@@ -38,7 +38,7 @@ class SetEnergies final : public SceneDiagnostics<2> {
     return {scale, "the test's scale"};
   }
   [[nodiscard]] std::vector<std::string> columns() const override { return {}; }
-  std::vector<double> measure(double, const ConstStateView<2>&) override { return {}; }
+  std::vector<double> measure(double, const ConstStateView<2>&, double) override { return {}; }
   [[nodiscard]] std::vector<std::pair<std::string, double>> summary() const override { return {}; }
 };
 

@@ -40,7 +40,7 @@ class CubeDiagnostics final : public SceneDiagnostics<3> {
     return {0.5 * (y0.v.colwise().squaredNorm() * model_->mass)(0) + 1.0, "the initial kinetic energy + 1 J"};
   }
   [[nodiscard]] std::vector<std::string> columns() const override { return {"kinetic_energy", "mean_vz"}; }
-  std::vector<double> measure(double, const ConstStateView<3>& y) override {
+  std::vector<double> measure(double, const ConstStateView<3>& y, double) override {
     return {0.5 * (y.v.colwise().squaredNorm() * model_->mass)(0), y.v.row(2).mean()};
   }
   [[nodiscard]] std::vector<std::pair<std::string, double>> summary() const override { return {}; }

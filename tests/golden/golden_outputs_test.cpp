@@ -2,7 +2,8 @@
 // those of commit 4cb45bf (the code before the architecture rework of issue 10). A refactoring
 // that reorders one floating-point operation in a pair loop, the time step or a diagnostic
 // changes the last digits of these files and fails here; a deliberate change of the numbers
-// must regenerate the files and say why in its commit.
+// must regenerate the files and say why in its commit. A column added to series.csv since is
+// left out of the comparison (kColumnsSince4cb45bf): every other byte must still be 4cb45bf's.
 //
 // The reference bits are those of the release preset's flags (-O3 -march=native, where GCC
 // contracts a*b+c into FMAs): the sanitizer preset builds without -march=native, so these
@@ -10,8 +11,10 @@
 #include <boost/test/data/test_case.hpp>
 #include <boost/test/unit_test.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "../driver/molsph_process.hpp"
 
@@ -35,6 +38,38 @@ const GoldenRun kRuns[] = {
     {"dam_break", "run dam-break --set dx=0.1 --t-end 0.3 --vtk off --quiet"},
     {"dam_break_slope", "run dam-break-slope --set dx=0.1 --t-end 0.3 --vtk off --quiet"},
 };
+
+/// Series columns added after 4cb45bf, each a new measure that changes none of the others:
+/// series.csv is compared without them (and must have them, past the header's "t").
+const char* const kColumnsSince4cb45bf[] = {
+    "energy_rate",  // the dam breaks' dE/dt, from a second formulation evaluation (issue 11 item 4)
+};
+
+/// `csv` with column `name` removed from every line (a CSV of plain numbers and names).
+std::string without_column(const std::string& csv, const std::string& name) {
+  std::string out;
+  long index = -1;
+  std::size_t start = 0;
+  while (start < csv.size()) {
+    const std::size_t end = std::min(csv.find('\n', start), csv.size());
+    std::vector<std::string> fields;
+    for (std::size_t f = start;;) {
+      const std::size_t comma = std::min(csv.find(',', f), end);
+      fields.push_back(csv.substr(f, comma - f));
+      if (comma >= end) break;
+      f = comma + 1;
+    }
+    if (start == 0)
+      for (std::size_t k = 0; k < fields.size(); ++k)
+        if (fields[k] == name) index = static_cast<long>(k);
+    if (index >= 0 && static_cast<std::size_t>(index) < fields.size())
+      fields.erase(fields.begin() + index);
+    for (std::size_t k = 0; k < fields.size(); ++k) out += (k ? "," : "") + fields[k];
+    if (end < csv.size()) out += '\n';
+    start = end + 1;
+  }
+  return out;
+}
 
 /// The first line where two texts differ, for the failure message.
 std::string first_difference(const std::string& a, const std::string& b) {
@@ -67,7 +102,13 @@ BOOST_DATA_TEST_CASE(standard_sph_outputs_are_those_of_4cb45bf, bdata::make(kRun
   for (const char* file : {"final.csv", "series.csv"}) {
     const std::string expected = read_file(golden / file);
     BOOST_TEST_REQUIRE(!expected.empty(), "missing golden file " << (golden / file).string());
-    const std::string now = read_file(dir / file);
+    std::string now = read_file(dir / file);
+    if (std::string(file) == "series.csv" && std::string(run.name).starts_with("dam_break"))
+      for (const char* column : kColumnsSince4cb45bf) {
+        BOOST_TEST(now.substr(0, now.find('\n')).find(std::string(",") + column + ",") != std::string::npos,
+                   run.name << "/series.csv lacks column " << column);
+        now = without_column(now, column);
+      }
     BOOST_TEST(now == expected, run.name << "/" << file << " differs from 4cb45bf's, "
                                          << first_difference(expected, now));
   }

@@ -184,7 +184,7 @@ BOOST_AUTO_TEST_CASE(diagnostics_on_a_hand_made_state) {
   s.rho.setConstant(1000.0);
   s.rho[0] = 1010.0;
   const double t = 0.3;
-  const std::vector<double> m = diag.measure(t, ConstStateView<2>(s));
+  const std::vector<double> m = diag.measure(t, ConstStateView<2>(s), std::nan(""));
   const std::vector<std::string> c = diag.columns();
   auto col = [&](const std::string& name) {
     for (std::size_t k = 0; k < c.size(); ++k)
@@ -287,13 +287,13 @@ BOOST_AUTO_TEST_CASE(slope_diagnostics_on_a_hand_made_state) {
   s.x.col(2) = on_slope(0.5, -0.015);  // behind the slope's boundary line (0.01 under the surface)
   s.x.col(3) << 1.0, 1.0;              // in the water, touching nothing
   for (long i = 0; i < n; ++i) s.rho[i] = model->eos.rho0;
-  const std::vector<double> m = diag.measure(0.0, ConstStateView<2>(s));
+  const std::vector<double> m = diag.measure(0.0, ConstStateView<2>(s), std::nan(""));
   const std::vector<std::string> c = diag.columns();
   BOOST_REQUIRE(c.back() == "runup");
   BOOST_TEST(m.back() == s.x(1, 0), boost::test_tools::tolerance(1e-15));
   BOOST_TEST(m[1] == std::max(s.x(0, 0), s.x(0, 2)) + 0.01, boost::test_tools::tolerance(1e-14));  // front
-  BOOST_TEST(m[9] == 1.0);   // penetrated
-  BOOST_TEST(m[10] == 0.0);  // escaped
+  BOOST_TEST(m[10] == 1.0);  // penetrated
+  BOOST_TEST(m[11] == 0.0);  // escaped
 }
 
 BOOST_AUTO_TEST_SUITE_END()

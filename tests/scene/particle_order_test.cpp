@@ -227,7 +227,7 @@ BOOST_AUTO_TEST_CASE(drop_semi_axes_agree_after_a_run) {
     c.min_dt = 1e-12;
     integrator->initialize(sys, 0.0, y, c);
     integrator->advance_to(200 * 7.5e-6);
-    return s.diagnostics->measure(200 * 7.5e-6, ConstStateView<2>(sys.layout(), y.data()));
+    return s.diagnostics->measure(200 * 7.5e-6, ConstStateView<2>(sys.layout(), y.data()), std::nan(""));
   };
   const std::vector<double> a = semi_axes(false), b = semi_axes(true);
   BOOST_TEST_MESSAGE("relative differences: a " << std::abs(b[0] - a[0]) / a[0] << ", b " << std::abs(b[1] - a[1]) / a[1]

@@ -48,8 +48,9 @@
 namespace molsph {
 
 // 2: the runaway guard's state, neighbour_builds; 3: the options record generated from the run
-// option table (TOML keys, every recorded option, no step mode field)
-inline constexpr std::uint32_t kCheckpointFormat = 3;
+// option table (TOML keys, every recorded option, no step mode field); 4: the dam break's
+// energy_rate column in the series and its max_energy_rate in the diagnostics' running state
+inline constexpr std::uint32_t kCheckpointFormat = 4;
 inline constexpr std::string_view kCheckpointMagic = "MOLSPHCK";
 inline constexpr std::size_t kCheckpointHeaderBytes = 24;  // magic, version, marker, length
 

@@ -14,6 +14,7 @@
 // floor downstream of its foot.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -93,7 +94,8 @@ class TankContainment final : public Containment<2> {
 ///   T = t sqrt(2 g / L); front = largest x_i + dx/2 over fluid touching the bottom (centre
 ///   closer than dx to the floor or slope surface), from the back wall; Z = front / L;
 ///   column_height = largest y_i + dx/2 over fluid touching the back wall (x_i < dx);
-///   eta = column_height / H; energies (J per metre of depth); penetrated, escaped counts;
+///   eta = column_height / H; energies (J per metre of depth); energy_rate = dE/dt of the
+///   semi-discrete system (W per metre, physics/energy_rate.hpp); penetrated, escaped counts;
 ///   with a slope also runup = largest y_i over fluid touching the slope.
 class DamBreakDiagnostics final : public SceneDiagnostics<2> {
  public:
@@ -107,9 +109,12 @@ class DamBreakDiagnostics final : public SceneDiagnostics<2> {
   /// The initial potential energy sum m g y (y = 0 on the floor): what the column can release.
   [[nodiscard]] EnergyScale energy_scale(const ConstStateView<2>& y0) const override;
   [[nodiscard]] std::vector<std::string> columns() const override;
-  std::vector<double> measure(double t, const ConstStateView<2>& y) override;
+  /// Its energy is kinetic + potential + wall + the Tait internal energy m e(rho): the energy
+  /// physics/energy_rate.hpp differentiates.
+  [[nodiscard]] bool measures_energy_rate() const override { return true; }
+  std::vector<double> measure(double t, const ConstStateView<2>& y, double energy_rate) override;
   [[nodiscard]] std::vector<std::pair<std::string, double>> summary() const override;
-  /// [max_penetrated, max_escaped, max_runup, T_front_at_far_wall, last measures...]
+  /// [max_penetrated, max_escaped, max_runup, T_front_at_far_wall, max_energy_rate, last measures...]
   [[nodiscard]] std::vector<double> running_state() const override;
   void restore_running_state(const std::vector<double>& state) override;
 
@@ -121,6 +126,8 @@ class DamBreakDiagnostics final : public SceneDiagnostics<2> {
   long boundary_count_;
   std::vector<double> last_;
   double max_penetrated_ = 0.0, max_escaped_ = 0.0, max_runup_ = 0.0, t_far_wall_ = -1.0;
+  // The largest energy_rate measured; -inf until one is (the first output's rate may be < 0).
+  double max_energy_rate_ = -std::numeric_limits<double>::infinity();
 };
 
 /// Shared implementation of the two scenes.

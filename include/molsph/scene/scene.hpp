@@ -49,8 +49,15 @@ class SceneDiagnostics {
   [[nodiscard]] virtual EnergyScale energy_scale(const ConstStateView<Dim>& y0) const = 0;
   /// Column names of series.csv after `t`.
   [[nodiscard]] virtual std::vector<std::string> columns() const = 0;
-  /// Values for those columns at time t; called at every output time, in order.
-  virtual std::vector<double> measure(double t, const ConstStateView<Dim>& y) = 0;
+  /// Whether measure() reports `energy_rate`, dE/dt of the semi-discrete system at y
+  /// (physics/energy_rate.hpp): then the driver evaluates the formulation once more at every
+  /// output (system/energy_rate_probe.hpp) to pass it. A scene opts in only if its total energy
+  /// is kinetic + m e(rho) + the potentials of its body forces, the energy that formula
+  /// differentiates.
+  [[nodiscard]] virtual bool measures_energy_rate() const { return false; }
+  /// Values for those columns at time t; called at every output time, in order. `energy_rate`
+  /// is dE/dt at y when measures_energy_rate(), else NaN.
+  virtual std::vector<double> measure(double t, const ConstStateView<Dim>& y, double energy_rate) = 0;
   /// Scalars for summary.json, for the last state measured (and maxima over all outputs).
   [[nodiscard]] virtual std::vector<std::pair<std::string, double>> summary() const = 0;
   /// What measure() carries from one output to the next (the last measures, running maxima),

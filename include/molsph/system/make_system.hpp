@@ -19,6 +19,7 @@
 
 #include "molsph/core/parameter_set.hpp"
 #include "molsph/scene/scene.hpp"
+#include "molsph/system/energy_rate_probe.hpp"
 #include "molsph/system/sph_system.hpp"
 
 namespace molsph {
@@ -48,6 +49,13 @@ ParameterSet scene_parameters(const Scene& scene, const std::string& formulation
 template <int Dim>
 std::unique_ptr<SphSystem<Dim>> make_system(SceneSetup<Dim>& setup, const SystemChoices& choices,
                                             const ParameterSet& parameters);
+
+/// The probe of the energy rate of `system` (system/energy_rate_probe.hpp): a second instance of
+/// the formulation of `choices` and `parameters`, and a neighbour search of its own. Call with
+/// the arguments `system` was made with.
+template <int Dim>
+std::unique_ptr<EnergyRateProbe<Dim>> make_energy_rate_probe(const SphSystem<Dim>& system, const SystemChoices& choices,
+                                                             const ParameterSet& parameters);
 
 /// Copies the scene's initial velocity, position and density into the state array y.
 template <int Dim>
