@@ -134,6 +134,31 @@ BOOST_AUTO_TEST_CASE(dam_break_one_and_two_threads_agree_bit_for_bit) {
 // The parallel cell-list build (per-thread ranges concatenated in order) is the serial one,
 // element for element, also for a team that does not divide the particles evenly, and for a
 // scattered (shuffled) numbering with a far-away particle.
+// dE/dt (system/energy_rate_probe.hpp, the dam break's energy_rate column) of a dam-break state
+// after 0.02 s: the probe's pair loop, neighbour search and body forces run in parallel, its
+// sum serially, so the value has the same bits at any thread count.
+BOOST_DATA_TEST_CASE(dam_break_energy_rate_is_the_same_for_any_thread_count, bdata::make(formulation_names()),
+                     formulation) {
+  const Outcome a = run(formulation, "modified-euler", false, 1, true);
+  ParameterSet p;
+  DamBreakScene scene(false);
+  declare_formulation_parameters(formulation, p);
+  scene.declare_parameters(p);
+  p.set("dx", "0.04");
+  SceneSetup<2> s = scene.build(p);
+  const SystemChoices choices{formulation, "cubic-spline", "cell-list", 0.1};
+  const auto system = make_system(s, choices, p);
+  const auto probe = make_energy_rate_probe(*system, choices, p);
+  BOOST_REQUIRE_EQUAL(static_cast<long>(a.y.size()), system->size());
+  set_threads(1);
+  const double one = probe->measure(*system, 2e-2, a.y.data());
+  set_threads(2);
+  const double two = probe->measure(*system, 2e-2, a.y.data());
+  set_threads(1);
+  BOOST_TEST(one != 0.0);  // a moving state: the sum is not trivially zero
+  BOOST_TEST(std::memcmp(&one, &two, sizeof(double)) == 0, one << " and " << two);
+}
+
 BOOST_AUTO_TEST_CASE(cell_list_is_the_same_for_any_thread_count) {
   ParameterSet p;
   const SceneSetup<2> s = drop_setup("standard", p);

@@ -156,7 +156,8 @@ BOOST_DATA_TEST_CASE(fixed_step_resume_is_bit_identical, bdata::make(kFixedStep)
     }
     const std::string ja = read_file(a / "summary.json"), jd = read_file(d / "summary.json");
     for (const char* key : {"t_reached", "steps", "max_a_error", "max_b_error", "max_ab_error", "a_error", "max_runup",
-                            "max_penetrated", "max_escaped", "front", "largest_energy_rise", "smallest_step_ratio"})
+                            "max_penetrated", "max_escaped", "max_energy_rate", "front", "largest_energy_rise",
+                            "smallest_step_ratio"})
       BOOST_TEST(json_value(ja, key) == json_value(jd, key), d << " " << key);
     if (c.vtk) {
       BOOST_TEST(read_file(a / "particles.pvd") == read_file(d / "particles.pvd"));
