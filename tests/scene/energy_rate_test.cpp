@@ -162,7 +162,7 @@ BOOST_AUTO_TEST_SUITE(energy_rate)
 // over 0.02-0.5 s (dx = 0.1, RK4 at 4e-4 s), a source up to 0.9 of the pair terms' loss (-42
 // to -11000 W, viscosity and eq. 23's rho_i / rho_j, which keeps the pair terms from being
 // exactly conjugate). dE/dt: -450 to -9500 W, once +8.9 W (at 0.06 s, 7.6e-4 of dKE/dt =
-// 11800 W); KE grows to 8900 J while PE falls from 19620 J to 9200 J and E to 18260 J.
+// 11800 W); KE grows to 8900 J while PE falls from 19650 J to 9200 J and E to 18260 J.
 // Corrected SPH (eq. 30-33, variational momentum form) at its defaults: dE/dt = -0.001 to
 // -0.1 W, at most 4.7e-6 of |dKE/dt| (1400-35000 W): it conserves energy, it does not damp.
 BOOST_DATA_TEST_CASE(defaults_create_no_energy, bdata::make({Variant{"standard", ""}, Variant{"corrected", ""}}),
