@@ -26,8 +26,9 @@ class ColumnDiagnostics final : public SceneDiagnostics<2> {
     c.emplace_back("max_speed");
     return c;
   }
-  std::vector<double> measure(double t, const ConstStateView<2>& y) override {
-    std::vector<double> m = inner_->measure(t, y);
+  [[nodiscard]] bool measures_energy_rate() const override { return inner_->measures_energy_rate(); }
+  std::vector<double> measure(double t, const ConstStateView<2>& y, double energy_rate) override {
+    std::vector<double> m = inner_->measure(t, y, energy_rate);
     double speed = 0.0;
     for (long i = 0; i < y.particles(); ++i) speed = std::max(speed, y.v.col(i).norm());
     largest_ = std::max(largest_, speed);

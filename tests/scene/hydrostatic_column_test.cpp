@@ -14,10 +14,16 @@
 //                        38.6 kPa, the second 17.7 kPa) and the probe at y = dx sits in that layer.
 //                        Higher up standard SPH holds: mean errors +3.0 % at y = 2 dx, +1.4 % at
 //                        4 dx, -0.5 % at 6 dx, -0.1 % at 10 dx, -1.4 % at 20 dx.
-//   corrected:           unstable at t = 0.12 s (runaway energy, speeds 5-11 m/s): its sums
-//                        have no particles beyond the walls and the Lennard-Jones walls only
-//                        push; at --cfl 0.15 it lasts to 1.72 s, with the same runaway.
-//   standard-corrected:  unstable at t = 0.60 s (runaway energy, 18 m/s); 0.96 s at --cfl 0.15.
+//   corrected:           (defaults since issue 11: density diffusion, the step rule with the
+//                        correction's amplification, alpha = 0.1 as a viscosity) ok to 2 s; largest
+//                        speed 0.647 sqrt(g H) (2.87 m/s); probe -23.1 % at the end, -23.6 % over
+//                        the last 0.5 s. Before those defaults: unstable at t = 0.12 s (runaway
+//                        energy). Its sums have no particles beyond the walls and the
+//                        Lennard-Jones walls only push.
+//   standard-corrected:  (same defaults) ok to 2 s; largest speed 0.376 sqrt(g H) (1.67 m/s);
+//                        probe -59.6 % at the end, -56.1 % over the last 0.5 s. Before: unstable at
+//                        t = 0.60 s (runaway energy).
+// What would pass: walls inside the sums (issue 11 item 2, dummy particles), not yet built.
 #include <boost/test/unit_test.hpp>
 
 #include <algorithm>
@@ -108,11 +114,11 @@ void check_column(const std::string& formulation) {
 
 BOOST_AUTO_TEST_SUITE(hydrostatic_column)
 
-// Failing: the largest speed, the mean and the end reading (3 of 4).
+// Failing in each case: the largest speed, the mean and the end reading (3 of 4; the status,
+// ok, passes).
 BOOST_AUTO_TEST_CASE(standard, *boost::unit_test::expected_failures(3)) { check_column("standard"); }
-// Failing: all 4 (status unstable, the speed, the mean over an empty last 0.5 s, the end reading).
-BOOST_AUTO_TEST_CASE(corrected, *boost::unit_test::expected_failures(4)) { check_column("corrected"); }
-BOOST_AUTO_TEST_CASE(standard_corrected, *boost::unit_test::expected_failures(4)) {
+BOOST_AUTO_TEST_CASE(corrected, *boost::unit_test::expected_failures(3)) { check_column("corrected"); }
+BOOST_AUTO_TEST_CASE(standard_corrected, *boost::unit_test::expected_failures(3)) {
   check_column("standard-corrected");
 }
 
