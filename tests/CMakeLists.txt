@@ -39,8 +39,10 @@ endforeach()
 #     same dam-break + diffusion path with the corrected formulation; standard-corrected's loops
 #     (and its diffusion term, a compile-time flag of the same template) by corrected_sph and
 #     density_diffusion.
+#   hydrostatic_column_corrected: the hydrostatic-column scene and its probe by hydrostatic_column
+#     (standard SPH); the corrected loops as above.
 set_tests_properties(corrected_drop_runs_corrected corrected_drop_runs_standard_corrected
-  density_diffusion_dam_break_standard_corrected PROPERTIES LABELS sanitizer_repeat)
+  density_diffusion_dam_break_standard_corrected hydrostatic_column_corrected PROPERTIES LABELS sanitizer_repeat)
 
 # Byte-for-byte references written by the release preset's build (golden/golden_outputs_test.cpp):
 # other flags (the sanitizer preset has no -march=native, hence no FMA contraction) give other

@@ -117,6 +117,14 @@ BOOST_AUTO_TEST_SUITE(hydrostatic_column)
 // Failing in each case: the largest speed, the mean and the end reading (3 of 4; the status,
 // ok, passes).
 BOOST_AUTO_TEST_CASE(standard, *boost::unit_test::expected_failures(3)) { check_column("standard"); }
+
+BOOST_AUTO_TEST_SUITE_END()
+
+// The corrected formulations in a suite of their own (about 28 s each in Release: their step is
+// the correction's, about 4 times smaller here), so that CTest runs it beside the others and the
+// sanitizer preset can leave it out (tests/CMakeLists.txt, label sanitizer_repeat).
+BOOST_AUTO_TEST_SUITE(hydrostatic_column_corrected)
+
 BOOST_AUTO_TEST_CASE(corrected, *boost::unit_test::expected_failures(3)) { check_column("corrected"); }
 BOOST_AUTO_TEST_CASE(standard_corrected, *boost::unit_test::expected_failures(3)) {
   check_column("standard-corrected");
