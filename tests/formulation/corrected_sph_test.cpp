@@ -8,6 +8,8 @@
 #include <boost/test/data/test_case.hpp>
 #include <boost/test/unit_test.hpp>
 
+#include <fmt/format.h>
+
 #include "corrected_variants.hpp"
 
 namespace bdata = boost::unit_test::data;
@@ -175,6 +177,22 @@ BOOST_DATA_TEST_CASE(default_forms_are_not_first_order_consistent,
   BOOST_TEST(outward > 0.0);
   BOOST_TEST(rms < 0.4);
   BOOST_TEST(worst > 0.5);
+}
+
+// Corrected SPH's alpha is Monaghan's artificial viscosity written as a physical one: it adds
+// mu_alpha = alpha rho0 h c0 / 8 (2-D) to mu and nothing else, so alpha = 0.1 and
+// mu = 1e-3 + mu_alpha (alpha = 0) give the same right-hand side bit for bit (the same double
+// mu enters the same arithmetic), and alpha > 0 does change it (the drop's initial field is a
+// pure strain, whose viscous stress is 2 mu D != 0).
+BOOST_AUTO_TEST_CASE(alpha_is_a_viscosity_of_monaghans_size) {
+  System with_alpha = make_drop({"corrected alpha", "corrected", {"alpha=0.1"}}, 600, 0.1);
+  const SphModel<2>& m = *with_alpha.model;
+  const double mu = 1.0e-3 + 0.1 * m.eos.rho0 * m.h * m.eos.c0() / 8.0;
+  System with_mu = make_drop({"corrected mu", "corrected", {fmt::format("mu={:.17g}", mu)}}, 600, 0.1);
+  System plain = make_drop(kVariational, 600, 0.1);
+  const std::vector<double> fa = with_alpha.rhs(), fm = with_mu.rhs(), f0 = plain.rhs();
+  BOOST_TEST(fa == fm, boost::test_tools::per_element());
+  BOOST_TEST(fa != f0);
 }
 
 BOOST_AUTO_TEST_SUITE_END()
