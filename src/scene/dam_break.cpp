@@ -293,6 +293,16 @@ void DamBreakScene::declare_parameters(ParameterSet& p) const {
                  ParameterSet::Bounds::open_min);
   p.declare_real("dx", d.dx, 0.0, 1.0e3, "particle spacing, m; must divide column_width and column_height",
                  ParameterSet::Bounds::open_min);
+  declare_water_and_wall_parameters(p);
+  if (slope_) {
+    p.declare_real("slope_start", d.slope_start, 0.0, 1.0e4, "x of the slope's foot, m (>= column_width)");
+    p.declare_real("slope_angle_deg", d.slope_angle_deg, 0.0, 90.0, "slope inclination, degrees, in (0, 90)",
+                   ParameterSet::Bounds::open);
+  }
+  set_viscosity_defaults(p);
+}
+
+void DamBreakScene::declare_water_and_wall_parameters(ParameterSet& p) {
   p.declare_real("gravity", kDefaultGravity, 0.0, 1.0e3, "gravitational acceleration g, m/s^2 (along -y)",
                  ParameterSet::Bounds::open_min);
   p.declare_real("rho0", 1000.0, 1.0e-3, 1.0e5, "reference density, kg/m^3");
@@ -306,11 +316,9 @@ void DamBreakScene::declare_parameters(ParameterSet& p) const {
   p.declare_choice("wall_failure", "stop", {"stop", "count"},
                    "a fluid particle through a wall or over it: stop (the run ends unstable, naming it) or "
                    "count (only counted in series.csv: penetrated, escaped)");
-  if (slope_) {
-    p.declare_real("slope_start", d.slope_start, 0.0, 1.0e4, "x of the slope's foot, m (>= column_width)");
-    p.declare_real("slope_angle_deg", d.slope_angle_deg, 0.0, 90.0, "slope inclination, degrees, in (0, 90)",
-                   ParameterSet::Bounds::open);
-  }
+}
+
+void DamBreakScene::set_viscosity_defaults(ParameterSet& p) {
   // Formulation defaults for these scenes (paper/dam_break.md): artificial viscosity alpha = 0.1,
   // ten times the paper's "typical" 0.01 (sec. 5.1), beta = 0; XSPH keeps the paper's
   // epsilon = 0.5. With alpha = 0.01 the acoustic ringing of the column settling onto the walls

@@ -5,7 +5,6 @@
 #include <utility>
 
 #include "molsph/core/error.hpp"
-#include "molsph/physics/monaghan_artificial_viscosity.hpp"
 
 namespace molsph {
 namespace {
@@ -81,24 +80,10 @@ void HydrostaticColumnScene::declare_parameters(ParameterSet& p) const {
                  ParameterSet::Bounds::open_min);
   p.declare_real("dx", d.dx, 0.0, 1.0e3, "particle spacing, m; must divide column_width and column_height",
                  ParameterSet::Bounds::open_min);
-  p.declare_real("gravity", 9.81, 0.0, 1.0e3, "gravitational acceleration g, m/s^2 (along -y)",
-                 ParameterSet::Bounds::open_min);
-  p.declare_real("rho0", 1000.0, 1.0e-3, 1.0e5, "reference density, kg/m^3");
-  p.declare_real("gamma", 7.0, 1.0, 10.0, "Tait exponent gamma");
-  p.declare_real("c0_factor", 10.0, 0.1, 1.0e3,
-                 "sound speed c0 = c0_factor * sqrt(2 g H), as in the dam break (Monaghan 1994)");
-  p.declare_real("h_factor", 1.3, 0.5, 4.0, "smoothing length h in units of dx");
-  p.declare_real("lj_D", 0.0, 0.0, 1.0e9, "wall strength D of eq. 40, m^2/s^2; 0 (default): 5 g H, the paper's");
-  p.declare_real("lj_r0", 0.0, 0.0, 1.0e3, "wall-force reach r0 of eq. 40, m; 0 (default): dx, the paper's");
-  p.declare_choice("wall_failure", "stop", {"stop", "count"},
-                   "a fluid particle through a wall or over it: stop (the run ends unstable, naming it) or "
-                   "count (only counted in series.csv: penetrated, escaped)");
-  // The dam break's viscosity defaults (alpha = 0.1, beta = 0; the reason is in dam_break.cpp):
+  // The water, the walls and the viscosity defaults are the dam break's (alpha = 0.1, beta = 0):
   // the column at rest rings acoustically as it settles onto the walls, and that ringing must decay.
-  MonaghanViscosityParameters viscosity;
-  viscosity.alpha = 0.1;
-  viscosity.beta = 0.0;
-  viscosity.set_defaults(p);
+  declare_water_and_wall_parameters(p);
+  set_viscosity_defaults(p);
 }
 
 DamBreakGeometry HydrostaticColumnScene::geometry(const ParameterSet& p) const {

@@ -145,6 +145,13 @@ class DamBreakScene : public SceneOf<2> {
   /// (scene/hydrostatic_column.hpp) builds the same tank with its own keys.
   [[nodiscard]] virtual DamBreakGeometry geometry(const ParameterSet& p) const;
 
+ protected:
+  /// The keys of the water and the walls that build() reads besides the geometry's (gravity,
+  /// the equation of state, h, the Lennard-Jones walls, wall_failure), and the viscosity defaults
+  /// of these scenes: shared with the hydrostatic column, whose build is this one's.
+  static void declare_water_and_wall_parameters(ParameterSet& p);
+  static void set_viscosity_defaults(ParameterSet& p);
+
  private:
   bool slope_;
 };
