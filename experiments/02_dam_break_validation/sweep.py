@@ -20,8 +20,11 @@ Every row carries the provenance of its run(s): git commit, full command line, c
 library versions, copied from summary.json. The runs go through experiments/lib/molsphexp.py
 (binary: $MOLSPH, default build/release/molsph), as in the other sweeps.
 
-usage: /usr/bin/python3 sweep.py [--quick] [--out DIR] [--reuse]
+usage: /usr/bin/python3 sweep.py [--quick] [--out DIR] [--reuse] [--formulations A,B]
+                                 [--spacings DX,DX] [--T-end T]
   --quick   two coarse spacings (0.1, 0.05) and T = 4 only: a smoke test for CI (~1 min)
+  --formulations, --spacings, --T-end: a subset, e.g. the corrected formulations at dx = 0.04 and
+            0.02 to T = 4 (their dx = 0.01 runs at their default step take hours on one core)
 """
 import argparse
 import csv
@@ -139,6 +142,11 @@ def main():
     ap.add_argument("--out", default=str(HERE / "out"))
     ap.add_argument("--reuse", action="store_true",
                     help="keep finished runs with the same command line and binary commit (add cases cheaply)")
+    ap.add_argument("--formulations", help="comma-separated subset of the formulations (default: all)")
+    ap.add_argument("--spacings", help="comma-separated dx values (default: 0.04,0.02,0.01; quick 0.1,0.05)")
+    ap.add_argument("--T-end", type=float, dest="T_end",
+                    help="dimensionless end time T = t sqrt(2 g / L) (default: the scene's 8; quick 4); the "
+                         "compared points end at T = 2.55, so T = 4 gives the same deviation table")
     args = ap.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -148,9 +156,18 @@ def main():
     compared = [(T, Z) for T, Z in data if Z < TANK / L]  # before the front reaches the far wall
 
     spacings = [0.1, 0.05] if args.quick else [0.04, 0.02, 0.01]
+    if args.spacings:
+        spacings = [float(v) for v in args.spacings.split(",")]
     t_end = 4.0 / SQRT_2G_OVER_L if args.quick else None  # None: the scene's default, T = 8
+    if args.T_end is not None:
+        t_end = args.T_end / SQRT_2G_OVER_L
     use_perf = not args.quick and shutil.which("perf") is not None
     forms = mx.registry()["formulations"]
+    if args.formulations:
+        unknown = set(args.formulations.split(",")) - set(forms)
+        if unknown:
+            sys.exit(f"sweep.py: unknown formulation(s) {', '.join(sorted(unknown))} (molsph list has {', '.join(forms)})")
+        forms = [f for f in forms if f in args.formulations.split(",")]
     print(f"formulations: {', '.join(forms)}; spacings: {spacings}; compared points: {len(compared)}")
 
     runs = {}
@@ -163,18 +180,11 @@ def main():
                 prefix = ("perf", "record", "-q", "-F", "499", "--all-user", "-o", str(out / "perf.data"), "--")
             runs[(f, dx, "")] = dam_break(out, f, dx, t_end, crashes, prefix, reuse=args.reuse and not prefix)
     # Sensitivity of the front to the scene's choice alpha = 0.1: the default case at the paper's 0.01.
-    if not args.quick:
+    # (The corrected formulations run at their own default step: since issue 11 the step rule
+    # divides by the correction's amplification, so the CFL 0.1 runs this sweep added are gone.)
+    if not args.quick and "standard" in forms and 0.02 in spacings:
         runs[("standard", 0.02, "alpha=0.01")] = dam_break(out, "standard", 0.02, t_end, crashes, (), ("alpha=0.01",),
                                                            reuse=args.reuse)
-        # The corrected formulations at a step inside their stability limit: experiment 07 puts
-        # modified Euler's largest stable CFL number on this scene at 0.19 (corrected) and 0.31
-        # (standard-corrected), below the default 0.3 (paper/stability.md).
-        for f in forms:
-            if f == "standard":
-                continue
-            for dx in (0.04, 0.02):
-                runs[(f, dx, "--cfl=0.1")] = dam_break(out, f, dx, t_end, crashes, (), ("--cfl=0.1",),
-                                                       reuse=args.reuse)
 
     deviation, series_rows, stability, convergence = [], [], [], []
     for (f, dx, settings), r in runs.items():

@@ -91,7 +91,7 @@ def main():
     times = TIMES_QUICK if quick else TIMES_FULL
     with open(out / "runs.csv") as f:
         runs = {r.get("label") or r["formulation"]: r for r in csv.DictReader(f)}
-    # one row per run: the formulations in the paper's order, each followed by its CFL-0.1 run
+    # one row per run, the formulations in the paper's order
     forms = sorted(runs, key=lambda n: (ORDER.index(runs[n]["formulation"]) if runs[n]["formulation"] in ORDER
                                         else len(ORDER), n))
 

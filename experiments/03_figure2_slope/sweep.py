@@ -3,7 +3,6 @@
 (plot.py draws the figure from the .vtp files).
 
   OUT/runs/<formulation>/       each run's outputs (summary.json, series.csv, particles.pvd, vtk/);
-                                full mode adds <formulation>_cfl0.1/ for the corrected ones
   OUT/runs.csv                  per run: status, message, T reached, largest runup, penetrated,
                                 escaped, steps, wall time, with provenance
   OUT/mode                      "quick" or "full"
@@ -75,13 +74,10 @@ def main():
               f"penetrated {row['max_penetrated']:.0f}, escaped {row['max_escaped']:.0f}", flush=True)
         return row
 
+    # Every formulation at its own default step: since issue 11 the step rule divides by the
+    # correction's amplification (paper/methods.md), so the corrected formulations no longer need
+    # the CFL 0.1 runs this experiment used to add for them.
     done = [one(f, f, f, []) for f in forms]
-    if not args.quick:
-        # The corrected formulations also at a step inside their stability limit on this scene
-        # (modified Euler's largest stable CFL number on the dam break: 0.19 corrected, 0.31
-        # standard-corrected; paper/stability.md), so that the figure shows their flow, not
-        # only their failure at the default step.
-        done += [one(f, f"{f}_cfl0.1", f"{f}, CFL 0.1", ["--cfl", "0.1"]) for f in forms if f != "standard"]
     rows = [r for r, _ in done]
     with open(out / "runs.csv", "w", newline="") as fcsv:
         w = csv.DictWriter(fcsv, fieldnames=list(rows[0].keys()))
