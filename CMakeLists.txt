@@ -10,6 +10,7 @@ option(MOLSPH_BUILD_TESTS "Build the Boost.Test suite" ON)
 option(MOLSPH_NATIVE "Optimise for the build machine (-march=native)" ON)
 option(MOLSPH_OPENMP "Parallelise the right-hand side with OpenMP" ON)
 option(MOLSPH_FUZZ "Build the libFuzzer target for the input parsers (clang)" OFF)
+option(MOLSPH_PCH "Precompile the heavy third-party headers (Eigen, fmt, Boost.Test) per target" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -63,6 +64,15 @@ target_compile_definitions(molsph_core PUBLIC
   MOLSPH_VERSION="${PROJECT_VERSION}" MOLSPH_GIT_COMMIT="${MOLSPH_GIT_COMMIT}"
   MOLSPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   $<$<BOOL:${MOLSPH_OPENMP}>:MOLSPH_HAVE_OPENMP>)
+
+# Every translation unit parses Eigen, fmt and the standard headers; precompiled once per target
+# they cost one parse instead of one per file (CI builds everything twice, release and sanitizers).
+# Each file still includes what it uses: MOLSPH_PCH=OFF must build too.
+set(MOLSPH_PRECOMPILED_HEADERS <algorithm> <cmath> <filesystem> <memory> <string> <utility> <vector>
+  <Eigen/Core> <fmt/format.h>)
+if(MOLSPH_PCH)
+  target_precompile_headers(molsph_core PRIVATE ${MOLSPH_PRECOMPILED_HEADERS})
+endif()
 
 add_executable(molsph src/app/main.cpp src/app/listing.cpp)
 target_link_libraries(molsph PRIVATE molsph_core molsph_warnings)

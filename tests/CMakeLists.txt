@@ -8,6 +8,14 @@ target_link_libraries(molsph_tests PRIVATE molsph_core molsph_warnings Boost::un
 target_compile_definitions(molsph_tests PRIVATE BOOST_TEST_DYN_LINK
   MOLSPH_BINARY="$<TARGET_FILE:molsph>" MOLSPH_PYTHON="${MOLSPH_PYTHON}")
 add_dependencies(molsph_tests molsph)
+if(MOLSPH_PCH)
+  # Boost.Test's headers are the heaviest parse of every test file (top-level CMakeLists.txt).
+  target_precompile_headers(molsph_tests PRIVATE ${MOLSPH_PRECOMPILED_HEADERS}
+    <boost/test/unit_test.hpp> <boost/test/data/test_case.hpp> <boost/test/data/monomorphic.hpp>)
+  # test_main.cpp defines BOOST_TEST_MODULE before its first include, which makes unit_test.hpp
+  # emit main(): a precompiled unit_test.hpp ahead of that #define would not.
+  set_source_files_properties(test_main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+endif()
 
 foreach(src ${MOLSPH_TEST_SOURCES})
   file(STRINGS ${src} suites REGEX "^BOOST_AUTO_TEST_SUITE\\(")
