@@ -3,6 +3,8 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <random>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -209,9 +211,59 @@ DiscLayout lattice_layout(long target, double radius) {
   return out;
 }
 
+DiscLayout jittered_layout(long target, double jitter, std::uint64_t seed, double radius) {
+  if (!(jitter >= 0.0 && jitter <= 0.45)) throw InputError(fmt::format("jitter {} is outside [0, 0.45]", jitter));
+  DiscLayout out = lattice_layout(target, radius);
+  const double dx = out.spacing;
+  const double half_width = jitter * dx;
+  // The generator's 64-bit outputs are turned into doubles here, not by
+  // std::uniform_real_distribution, whose algorithm the standard leaves to each library: the
+  // top 53 bits times 2^-53 is a double in [0, 1) on every platform, so a seed gives the same
+  // bits everywhere. 2u - 1 is exact (u is a multiple of 2^-53), so the offset is in
+  // [-jitter dx, jitter dx) up to the one rounding of the product.
+  std::mt19937_64 gen(seed);
+  auto offset = [&] { return (2.0 * (static_cast<double>(gen() >> 11) * 0x1.0p-53) - 1.0) * half_width; };
+  // An offset that would leave the open disc is rejected and drawn again, so the particle stays
+  // in its own box [-jitter dx, jitter dx)^2 about its lattice site (what the spacing bound
+  // (1 - 2 jitter) dx between any two particles rests on: two sites differ by at least dx in
+  // one coordinate) and is uniform on the part of the box inside the disc. Clamping onto the
+  // rim instead would pile particles on the circle and could break that bound. A box small against
+  // the disc and centred inside it has about half of its area inside or more, so 64 rejections
+  // in a row (probability about 2^-64) do not happen in practice; should they (a few particles
+  // in a disc, boxes as large as the disc), the particle keeps its lattice site, which is inside. Every particle draws in index order, so the layout depends on
+  // the seed and the lattice only.
+  constexpr int kMaxDraws = 64;
+  for (long i = 0; i < out.x.cols(); ++i) {
+    const double x0 = out.x(0, i), y0 = out.x(1, i);
+    for (int draw = 0; draw < kMaxDraws; ++draw) {
+      const double x = x0 + offset(), y = y0 + offset();
+      if (x * x + y * y < radius * radius) {
+        out.x(0, i) = x;
+        out.x(1, i) = y;
+        break;
+      }
+    }
+  }
+  // Areas stay the lattice's dx^2: each particle carries the mass of the lattice cell it was
+  // moved from, so the areas sum to exactly the lattice's (n dx^2) and, for a uniform density,
+  // the total mass is the unjittered lattice's; with the exact-pressure density rho_i is taken
+  // at the moved position, which changes the total by the density's variation over one offset.
+  // A per-particle area (a Voronoi cell) would make the masses as irregular as the positions;
+  // equal masses keep the layout the only thing that differs from layout=lattice.
+  out.note = fmt::format("{} particles on a jittered square lattice of spacing {:.5g} (jitter {:g} dx, seed {})",
+                         out.x.cols(), dx, jitter, seed);
+  return out;
+}
+
 void EllipticalDrop::declare_parameters(ParameterSet& p) const {
   p.declare_integer("particles", 1308, 1, 10'000'000, "target particle count (the layout reports the real one)");
-  p.declare_choice("layout", "rings", {"rings", "lattice"}, "initial particle layout of the unit disc");
+  p.declare_choice("layout", "rings", {"rings", "lattice", "jittered"},
+                   "initial particle layout of the unit disc (jittered: the lattice, each particle moved at random)");
+  // Read by layout=jittered only; the other layouts ignore them, as the formulations ignore
+  // `delta` with density_diffusion=off (they are still resolved and recorded in summary.json).
+  p.declare_real("jitter", 0.2, 0.0, 0.45,
+                 "largest offset of layout=jittered per coordinate, in lattice spacings (uniform in [-j dx, j dx))");
+  p.declare_integer("seed", 1, 0, 2'147'483'647, "seed of layout=jittered's offsets (std::mt19937_64)");
   p.declare_real("v0", 100.0, 0.0, 1.0e5, "initial strain rate A0 in v0 = (-A0 x, A0 y), 1/s");
   p.declare_choice("initial_density", "exact-pressure", {"exact-pressure", "uniform"},
                    "rho from the exact pressure p_c(0)(1 - r^2) through the inverse EOS (note 8), or rho0");
@@ -223,7 +275,11 @@ void EllipticalDrop::declare_parameters(ParameterSet& p) const {
 
 SceneSetup<2> EllipticalDrop::build(const ParameterSet& p) const {
   const long target = p.integer("particles");
-  const DiscLayout layout = p.choice("layout") == "rings" ? ring_layout(target) : lattice_layout(target);
+  const std::string& kind = p.choice("layout");
+  const DiscLayout layout = kind == "rings"     ? ring_layout(target)
+                            : kind == "lattice" ? lattice_layout(target)
+                                                : jittered_layout(target, p.real("jitter"),
+                                                                  static_cast<std::uint64_t>(p.integer("seed")));
   const long n = layout.x.cols();
   const double A0 = p.real("v0");
 

@@ -3,6 +3,8 @@
 // 1994). No gravity, no walls: the scene composes no body force.
 #pragma once
 
+#include <cstdint>
+
 #include "molsph/scene/scene.hpp"
 
 namespace molsph {
@@ -31,5 +33,11 @@ struct DiscLayout {
 DiscLayout ring_layout(long target, double radius = 1.0);
 /// Square lattice points inside the disc, lattice spacing chosen for the count nearest `target`.
 DiscLayout lattice_layout(long target, double radius = 1.0);
+/// The paper's "unstructured" particles, as we read them: lattice_layout(target, radius) with
+/// each particle moved by a pseudo-random offset uniform in [-jitter dx, jitter dx)^2 (dx the
+/// lattice spacing), drawn from std::mt19937_64 seeded with `seed`. An offset that would put the
+/// particle outside the open disc is drawn again (see the definition). Same count, spacing and
+/// areas (dx^2 each) as the lattice; bit-reproducible across standard libraries.
+DiscLayout jittered_layout(long target, double jitter, std::uint64_t seed, double radius = 1.0);
 
 }  // namespace molsph
