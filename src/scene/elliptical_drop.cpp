@@ -220,24 +220,30 @@ DiscLayout jittered_layout(long target, double jitter, std::uint64_t seed, doubl
   // std::uniform_real_distribution, whose algorithm the standard leaves to each library: the
   // top 53 bits times 2^-53 is a double in [0, 1) on every platform, so a seed gives the same
   // bits everywhere. 2u - 1 is exact (u is a multiple of 2^-53), so the offset is in
-  // [-jitter dx, jitter dx) up to the one rounding of the product.
+  // [-jitter dx, jitter dx) before the one rounding of the move below.
+  // The move x0 + s * half_width (s = 2u - 1) is written as one std::fma: the compiler may fuse
+  // a*b + c into an FMA with -march=native and not without, which would change the last bit
+  // between builds; an explicit fma is one correctly rounded operation on every build. The disc
+  // test is written so for the same reason.
   std::mt19937_64 gen(seed);
-  auto offset = [&] { return (2.0 * (static_cast<double>(gen() >> 11) * 0x1.0p-53) - 1.0) * half_width; };
+  auto unit = [&] { return 2.0 * (static_cast<double>(gen() >> 11) * 0x1.0p-53) - 1.0; };
   // An offset that would leave the open disc is rejected and drawn again, so the particle stays
   // in its own box [-jitter dx, jitter dx)^2 about its lattice site (what the spacing bound
   // (1 - 2 jitter) dx between any two particles rests on: two sites differ by at least dx in
   // one coordinate) and is uniform on the part of the box inside the disc. Clamping onto the
-  // rim instead would pile particles on the circle and could break that bound. A box small against
-  // the disc and centred inside it has about half of its area inside or more, so 64 rejections
-  // in a row (probability about 2^-64) do not happen in practice; should they (a few particles
-  // in a disc, boxes as large as the disc), the particle keeps its lattice site, which is inside. Every particle draws in index order, so the layout depends on
-  // the seed and the lattice only.
+  // rim instead would pile particles on the circle and could break that bound. A box small
+  // against the disc and centred inside it has about half of its area inside or more, so 64
+  // rejections in a row (probability about 2^-64) do not happen in practice; should they (a few
+  // particles in a disc, boxes as large as the disc), the particle keeps its lattice site, which
+  // is inside. Every particle draws in index order, so the layout depends on the seed and the
+  // lattice only.
   constexpr int kMaxDraws = 64;
   for (long i = 0; i < out.x.cols(); ++i) {
     const double x0 = out.x(0, i), y0 = out.x(1, i);
     for (int draw = 0; draw < kMaxDraws; ++draw) {
-      const double x = x0 + offset(), y = y0 + offset();
-      if (x * x + y * y < radius * radius) {
+      const double sx = unit(), sy = unit();  // in this order: x's draw first
+      const double x = std::fma(sx, half_width, x0), y = std::fma(sy, half_width, y0);
+      if (std::fma(x, x, y * y) < radius * radius) {
         out.x(0, i) = x;
         out.x(1, i) = y;
         break;
