@@ -3,17 +3,18 @@
 # simulation. Each experiment's out/ must exist: run its run.sh first (full mode: the plot
 # scripts of 04-07 refuse to copy quick-mode data into paper/).
 #   paper/make_figures.sh
-# Calls the plot script of every numbered experiment that has one (experiments/01_*, 02_*, 03_*
-# by the others, 04-07 by issue 5): `plot.py --out DIR/out --paper`, which redraws the figures
+# Calls the plot script of every numbered experiment that has one (experiments/01_* to 11_*; 00
+# is the main job, not a figure of the report): `plot.py --out DIR/out --paper`, which redraws the figures
 # from out/ and copies them to paper/figures/ (and summary tables to paper/data/); a plot.py
 # without those options is called as `plot.py` from its folder (the convention: it reads out/).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 status=0
 shopt -s nullglob
-for dir in "$root"/experiments/0[1-9]_*/; do
+for dir in "$root"/experiments/[0-9][0-9]_*/; do
   dir=${dir%/}
   name=${dir#$root/}
+  [ "$name" = experiments/00_drop ] && continue
   if [ ! -f "$dir/plot.py" ]; then
     echo "make_figures: skip $name: no plot.py"
     continue
