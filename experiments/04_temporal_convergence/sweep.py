@@ -41,11 +41,15 @@ QUICK = {
 }
 QUICK_METHODS = ["modified-euler", "midpoint", "verlet", "rk4", "dormand-prince"]
 # the order-reduction diagnosis (full mode, drop, standard formulation): the same ladder with
-# the artificial viscosity off (no v.r < 0 switch) and with the C2-smoother Wendland kernel
+# the artificial viscosity off (no v.r < 0 switch), with the C2-smoother Wendland kernel, and
+# with the viscosity kept but its switch smoothed (av_switch=smooth, a C^2 ramp of mu_ij; issue
+# 13 item 3), on the cubic spline and on Wendland C2 (the spline alone limits Verner to ~5.2)
 DIAG_METHODS = ["rk4", "dormand-prince", "verner"]
 DIAG_VARIANTS = {
     "alpha=0": ["--set", "alpha=0"],
     "alpha=0,wendland-c2": ["--set", "alpha=0", "--kernel", "wendland-c2"],
+    "av_switch=smooth": ["--set", "av_switch=smooth"],
+    "av_switch=smooth,wendland-c2": ["--set", "av_switch=smooth", "--kernel", "wendland-c2"],
 }
 
 COLUMNS = ["mode", "scene", "formulation", "variant", "integrator", "theoretical_order", "dt", "t_end",
@@ -147,7 +151,9 @@ def main():
     ap.add_argument("--out", default=str(HERE / "out"))
     ap.add_argument("--scenes", default="", help="comma-separated subset of scenes (development)")
     ap.add_argument("--formulations", default="", help="comma-separated subset of formulations (development)")
-    ap.add_argument("--no-diagnosis", action="store_true", help="skip the alpha = 0 / Wendland ladders")
+    ap.add_argument("--no-diagnosis", action="store_true", help="skip the diagnosis ladders (DIAG_VARIANTS)")
+    ap.add_argument("--diagnosis-only", action="append", default=[], metavar="VARIANT",
+                    help="a DIAG_VARIANTS entry to run alone, repeatable (no default ladders, no alias check)")
     opt = ap.parse_args()
     out = Path(opt.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -165,16 +171,23 @@ def main():
     methods = {n: i for n, i in reg["integrators"].items() if i["fixed"] and not i["alias_of"]}
     if opt.quick:
         methods = {n: i for n, i in methods.items() if n in QUICK_METHODS}
+    only = opt.diagnosis_only
+    unknown = [v for v in only if v not in DIAG_VARIANTS]
+    if unknown:
+        ap.error(f"unknown diagnosis variant(s) {unknown}; known: {list(DIAG_VARIANTS)}")
     t0 = time.time()
     for scene in scenes:
         cfg = configs[scene]
-        for form in [f for f in reg["formulations"] if not opt.formulations or f in opt.formulations.split(",")]:
+        for form in [f for f in reg["formulations"] if not only and (not opt.formulations or f in opt.formulations.split(","))]:
             ref, floor = reference(scene, form, [], cfg, opt.quick, out, crashes, refs_log, "default")
             for name, info in methods.items():
                 ladder(scene, form, "default", [], name, info, cfg, opt.quick, out, crashes, log, ref, floor)
         if scene == "elliptical-drop" and not opt.quick and not opt.no_diagnosis:
-            check_aliases(reg, scene, "standard", cfg, opt.quick, out, crashes, alias_log)
+            if not only:
+                check_aliases(reg, scene, "standard", cfg, opt.quick, out, crashes, alias_log)
             for variant, vargs in DIAG_VARIANTS.items():
+                if only and variant not in only:
+                    continue
                 ref, floor = reference(scene, "standard", vargs, cfg, opt.quick, out, crashes, refs_log, variant)
                 for name in DIAG_METHODS:
                     ladder(scene, "standard", variant, vargs, name, reg["integrators"][name], cfg, opt.quick, out,

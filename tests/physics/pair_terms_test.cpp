@@ -23,7 +23,7 @@ BOOST_AUTO_TEST_CASE(monaghan_viscosity_is_the_printed_formula_for_approaching_p
   p.alpha = 0.3;
   p.beta = 0.7;
   const double h = 0.13;
-  MonaghanArtificialViscosity visc(p, h, 2);
+  MonaghanArtificialViscosity visc(p, h, 2, TaitEos{});
   TaitEos eos;
   const double rho_i = 1001.0, rho_j = 1003.0;
   visc.particle(0, rho_i, eos);

@@ -102,7 +102,7 @@ class StandardCorrectedSph final : public Formulation<Dim> {
 
   StandardCorrectedSph(const SphModel<Dim>& model, const StandardCorrectedSphParameters& p)
       : model_(model), kernel_(model.h), correction_(kernel_, p.correction.blend()),
-        volume_(model.particles()), pr_(model.particles()), step_volume_(model.particles()), viscosity_(p.viscosity, model.h, model.particles()),
+        volume_(model.particles()), pr_(model.particles()), step_volume_(model.particles()), viscosity_(p.viscosity, model.h, model.particles(), model.eos),
         gradient_(static_cast<std::size_t>(model.particles())), diffusion_(p.diffusion, model) {}
 
   [[nodiscard]] const char* name() const override { return "standard-corrected"; }

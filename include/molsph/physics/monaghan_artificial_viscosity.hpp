@@ -11,6 +11,22 @@
 // symmetric in i and j, keeps the pair force antisymmetric and central: momentum is conserved.
 // eta^2 keeps mu_ij finite for two particles at the same place.
 //
+// The switch (not in the paper; issue 13 item 3). Eq. (24)'s "if v_ij . x_ij < 0" makes Pi_ij a
+// continuous function of mu_ij with a jump of its derivative at mu_ij = 0 (-alpha c_ij / rho_ij),
+// so every right-hand side with this term has a kink where a pair's approach rate crosses zero
+// and Runge-Kutta methods of order >= 3 fall towards order 2 (paper/convergence.md).
+// `--set av_switch=smooth` multiplies the unswitched Pi_ij by a C^2 weight of mu_ij instead:
+//
+//   Pi_ij = (-alpha c_ij mu_ij + beta mu_ij^2) / rho_ij * S(z),   z = -mu_ij / w,
+//   S(z) = 0 (z <= 0),  6 z^5 - 15 z^4 + 10 z^3 (0 < z < 1),  1 (z >= 1)      (quintic smoothstep)
+//
+// S(0) = S'(0) = S''(0) = 0 and S(1) = 1, S'(1) = S''(1) = 0, so Pi_ij is C^2 in mu_ij at both
+// ends of the ramp; separating pairs (mu_ij >= 0) get no viscosity, as with the sharp switch, and
+// pairs approaching faster than w get eq. (24) unchanged. The width is w = av_switch_width * c0,
+// a fraction of the reference sound speed c0 = sqrt(gamma B / rho0) (a constant over the run, so
+// S depends on mu_ij alone); its default and why are at MonaghanViscosityParameters. `sharp`
+// (the default) is eq. (24) as printed, evaluated exactly as before (the golden outputs).
+//
 // A part of the pair loop: a formulation holds MonaghanArtificialViscosity or NoViscosity as a
 // template argument and adds pair() only `if constexpr (Viscosity::enabled)`, so a run with
 // alpha = beta = 0 evaluates nothing of it.
@@ -26,19 +42,50 @@
 
 namespace molsph {
 
-/// The constants of eq. (24)-(25), with the paper's "typical" values (sec. 5.1).
+/// The quintic smoothstep S(z) of the smooth switch, clamped: 0 for z <= 0, 1 for z >= 1, and
+/// 6 z^5 - 15 z^4 + 10 z^3 between (Horner form), with S', S'' zero at both ends.
+[[nodiscard]] inline double av_switch_smoothstep(double z) {
+  if (z <= 0.0) return 0.0;
+  if (z >= 1.0) return 1.0;
+  return z * z * z * (10.0 + z * (-15.0 + 6.0 * z));
+}
+
+/// The weight of the smooth switch as a function of mu_ij (eq. 25) and the width w > 0:
+/// 0 for mu >= 0 (separating pairs), 1 for mu <= -w, C^2 in mu everywhere.
+[[nodiscard]] inline double av_switch_weight(double mu, double width) { return av_switch_smoothstep(-mu / width); }
+
+/// The constants of eq. (24)-(25), with the paper's "typical" values (sec. 5.1), and the switch.
 struct MonaghanViscosityParameters {
+  enum class Switch { sharp, smooth };
+
   double alpha = 0.01;
   double beta = 0.0;
   double eta2_factor = 0.01;  // eta^2 = 0.01 h^2 in mu_ij, eq. (25); not a run parameter
+  Switch av_switch = Switch::sharp;  // sharp: eq. (24) as printed
+  // w / c0 of the smooth switch. 1e-3: 1.4 m/s on the drop (c0 = 1414 m/s), 0.063 m/s on the
+  // dam break (c0 = 62.6 m/s). Measured on the drop (paper/convergence.md, 2026-12-17; 1308
+  // particles): at 1e-3 Dormand-Prince measures order 5.0 from dt = 1e-5 s on, at 1e-4 only 3.2-3.6
+  // over dt = 1e-5 to 2.5e-6 s (a step then does not resolve the ramp: the pairs' mu_ij change by
+  // about 2 h A^2 dt ~ 0.01 m/s a step in the mean flow, more in its acoustic noise); the largest
+  // error of a over the paper's run moves from 0.8153 % (sharp) to 0.8150 % at 1e-3, 0.8111 % at
+  // 3e-3 and 0.779 % at 1e-2, so 1e-3 leaves the viscosity's effect on the drop unchanged to 0.04 %
+  // while |mu_ij| ranges over h A = 6.4 m/s (4.5e-3 c0).
+  double av_switch_width = 1.0e-3;
 
   /// alpha = beta = 0 removes the term from the pair loop.
   [[nodiscard]] bool enabled() const { return alpha != 0.0 || beta != 0.0; }
 
-  /// Declares the keys alpha and beta with these values as defaults.
+  /// Declares the keys alpha, beta, av_switch and av_switch_width with these values as defaults.
   void declare(ParameterSet& p) const {
     p.declare_real("alpha", alpha, 0.0, 10.0, "artificial viscosity alpha, eq. 24");
     p.declare_real("beta", beta, 0.0, 10.0, "artificial viscosity beta, eq. 24");
+    p.declare_choice("av_switch", av_switch == Switch::smooth ? "smooth" : "sharp", {"sharp", "smooth"},
+                     "artificial viscosity switch: sharp (eq. 24, only for v_ij . x_ij < 0) or smooth "
+                     "(Pi_ij times a C^2 ramp of mu_ij from 0 at mu_ij = 0 to 1 at mu_ij = -w; not in the paper)");
+    p.declare_real("av_switch_width", av_switch_width, 0.0, 1.0,
+                   "width w of the smooth switch's ramp as a fraction of the sound speed c0 (w = "
+                   "av_switch_width * c0); used only with av_switch=smooth",
+                   ParameterSet::Bounds::open_min);
   }
   /// A scene's own defaults for a formulation that declared the keys (nothing otherwise).
   void set_defaults(ParameterSet& p) const {
@@ -49,6 +96,8 @@ struct MonaghanViscosityParameters {
     MonaghanViscosityParameters v;
     v.alpha = p.real("alpha");
     v.beta = p.real("beta");
+    v.av_switch = p.choice("av_switch") == "smooth" ? Switch::smooth : Switch::sharp;
+    v.av_switch_width = p.real("av_switch_width");
     return v;
   }
 };
@@ -58,30 +107,36 @@ class MonaghanArtificialViscosity {
   static constexpr bool enabled = true;
   using Parameters = MonaghanViscosityParameters;
 
-  MonaghanArtificialViscosity(const Parameters& p, double h, long particles)
-      : alpha_(p.alpha), beta_(p.beta), h_(h), eta2_(p.eta2_factor * h * h), c_(particles) {}
+  /// eos gives c0 for the smooth switch's width.
+  MonaghanArtificialViscosity(const Parameters& p, double h, long particles, const TaitEos& eos)
+      : alpha_(p.alpha), beta_(p.beta), h_(h), eta2_(p.eta2_factor * h * h),
+        smooth_(p.av_switch == Parameters::Switch::smooth), width_(p.av_switch_width * eos.c0()), c_(particles) {}
 
   /// Per-particle pass, before the pair loop: the sound speed c_i for c_ij of eq. (26).
   void particle(long i, double rho, const TaitEos& eos) { c_[i] = eos.sound_speed(rho); }
 
   /// Pi_ij of eq. (24) for the pair, vr = v_ij . x_ij, r2 = |x_ij|^2 (0 for separating pairs).
-  /// The operation order is the one the golden outputs were made with (tests/golden).
+  /// The operation order is the one the golden outputs were made with (tests/golden); the sharp
+  /// switch is that code unchanged, the smooth one a branch on a constant of the run.
   [[nodiscard]] double pair(long i, long j, double vr, double r2, double rho_i, double rho_j) const {
     const double mu_ij = h_ * vr / (r2 + eta2_);
     const double pi_ij =
         (-alpha_ * 0.5 * (c_[i] + c_[j]) * mu_ij + beta_ * mu_ij * mu_ij) / (0.5 * (rho_i + rho_j));
+    if (smooth_) return pi_ij * av_switch_weight(mu_ij, width_);
     return vr < 0.0 ? pi_ij : 0.0;
   }
 
  private:
   double alpha_, beta_, h_, eta2_;
+  bool smooth_;
+  double width_;  // w = av_switch_width * c0, m/s
   Eigen::VectorXd c_;
 };
 
 /// The stand-in when alpha = beta = 0: nothing stored, nothing evaluated.
 struct NoViscosity {
   static constexpr bool enabled = false;
-  NoViscosity(const MonaghanViscosityParameters& /*p*/, double /*h*/, long /*particles*/) {}
+  NoViscosity(const MonaghanViscosityParameters& /*p*/, double /*h*/, long /*particles*/, const TaitEos& /*eos*/) {}
   void particle(long /*i*/, double /*rho*/, const TaitEos& /*eos*/) {}
 };
 
