@@ -27,15 +27,19 @@ std::ostream& operator<<(std::ostream& os, const ErkTableInfo& t) { return os <<
 namespace {
 
 // With damping > 0 the force depends on the velocity too, as SPH's viscosity and continuity
-// terms do: the case where a plain kick-drift-kick falls to first order.
+// terms do: the case where a plain kick-drift-kick falls to first order. With transport > 0 the
+// position moves with u = v + transport cos x instead of v, as XSPH's transport velocity does
+// (eq. 28): dx/dt - v is then a smooth function of the state, the case where a drift that holds
+// the increment u - v fixed over the step is first order in x.
 class Pendulum final : public OdeSystem {
  public:
-  explicit Pendulum(bool kinematic, double damping = 0.0) : kinematic_(kinematic), damping_(damping) {}
+  explicit Pendulum(bool kinematic, double damping = 0.0, double transport = 0.0)
+      : kinematic_(kinematic), damping_(damping), transport_(transport) {}
   [[nodiscard]] long size() const override { return 2; }
   void rhs(double, const double* y, double* f) override {
     ++rhs_evaluations_;
     f[0] = -std::sin(y[1]) - damping_ * y[0];  // dv/dt
-    f[1] = y[0];                                // dx/dt
+    f[1] = y[0] + transport_ * std::cos(y[1]);  // dx/dt
   }
   [[nodiscard]] double stable_dt(const double*, const double* f, double cfl) const override {
     return cfl * 0.5 / std::max(1.0, std::abs(f[0]));
@@ -50,7 +54,7 @@ class Pendulum final : public OdeSystem {
 
  private:
   bool kinematic_;
-  double damping_;
+  double damping_, transport_;
 };
 
 struct Solution {
@@ -59,12 +63,12 @@ struct Solution {
 };
 
 Solution solve(const std::string& name, StepControl control, double t_end, bool kinematic = true,
-               double damping = 0.0) {
+               double damping = 0.0, double transport = 0.0) {
   SundialsContext ctx;
   SerialVector y(2, ctx);
   y.data()[0] = 0.0;
   y.data()[1] = 1.0;  // released from 1 rad: strongly nonlinear
-  Pendulum p(kinematic, damping);
+  Pendulum p(kinematic, damping, transport);
   auto integrator = make_integrator(name);
   control.min_dt = 1e-12;
   integrator->initialize(p, 0.0, y, control);
@@ -122,6 +126,30 @@ BOOST_AUTO_TEST_CASE(hand_written_methods_are_second_order) {
 BOOST_AUTO_TEST_CASE(second_order_with_velocity_dependent_forces) {
   for (const char* name : {"modified-euler", "midpoint", "verlet"})
     BOOST_TEST(measured_order(name, 0.05, true, 0.5) > 1.5, name);
+}
+
+// A transport velocity (XSPH's u = v + du, eq. 28): the positions must stay second order. The
+// position's Taylor term dt^2/2 du/dt includes d(du)/dt, which Verlet's drift with du_n held
+// fixed missed (measured: order 0.99 here, 1.27-1.43 in x on the drop; the trapezoidal update of
+// du in velocity_verlet.cpp gives 1.98). The error at t = 4 against Fehlberg 7(8) at dt = 1e-3 of
+// the same system (error ~1e-20); the combined error's last pair must exceed 1.5, as above: a
+// first-order position (0.99) fails it. Modified Euler is left out: as the paper prints it
+// (eq. 37), its XSPH increment is first order in x too (paper/convergence.md).
+BOOST_AUTO_TEST_CASE(verlet_and_midpoint_are_second_order_with_a_transport_velocity) {
+  const double transport = 0.5;  // the paper's XSPH epsilon
+  const Solution ref = solve("fehlberg-78", fixed(1e-3), 4.0, true, 0.0, transport);
+  for (const char* name : {"verlet", "midpoint"}) {
+    double e_prev = 0.0, order = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const Solution s = solve(name, fixed(0.05 / std::pow(2.0, k)), 4.0, true, 0.0, transport);
+      const double e = std::hypot(s.v - ref.v, s.x - ref.x);
+      BOOST_TEST_MESSAGE(name << " with transport, dt=" << 0.05 / std::pow(2.0, k) << " error=" << e);
+      if (k > 0) order = std::log2(e_prev / e);
+      e_prev = e;
+    }
+    BOOST_TEST_REQUIRE(e_prev > 1e-13);  // above round-off
+    BOOST_TEST(order > 1.5, name << ": measured " << order);
+  }
 }
 
 // Every table SUNDIALS ships (through the stepper molsph picks for it) and the custom ones, at
