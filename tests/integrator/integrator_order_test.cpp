@@ -130,8 +130,9 @@ BOOST_AUTO_TEST_CASE(second_order_with_velocity_dependent_forces) {
 
 // A transport velocity (XSPH's u = v + du, eq. 28): the positions must stay second order. The
 // position's Taylor term dt^2/2 du/dt includes d(du)/dt, which Verlet's drift with du_n held
-// fixed missed (measured: order 0.99 here, 1.27-1.43 in x on the drop; the trapezoidal update of
-// du in velocity_verlet.cpp gives 1.98). The error at t = 4 against Fehlberg 7(8) at dt = 1e-3 of
+// fixed missed (order 0.99 here, from a Python transcription of the old step that reproduces
+// the new step's errors to four digits; 1.27-1.43 in x on the drop, measured with the old binary;
+// the trapezoidal update of du in velocity_verlet.cpp gives 1.98). The error at t = 4 against Fehlberg 7(8) at dt = 1e-3 of
 // the same system (error ~1e-20); the combined error's last pair must exceed 1.5, as above: a
 // first-order position (0.99) fails it. Modified Euler is left out: as the paper prints it
 // (eq. 37), its XSPH increment is first order in x too (paper/convergence.md).
