@@ -49,8 +49,14 @@ endforeach()
 #     density_diffusion.
 #   hydrostatic_column_corrected: the hydrostatic-column scene and its probe by hydrostatic_column
 #     (standard SPH); the corrected loops as above.
+#   density_diffusion_dam_break_corrected (151 s under ASan): energy_rate runs the dam break with
+#     every formulation at its defaults (density diffusion on for the corrected ones) through the
+#     same scene, driver and diffusion code; density_diffusion tests the term itself.
+#   density_diffusion_drop (44 s): the drop with the corrected formulations and their diffusion
+#     by corrected_sph (the default variants) and corrected_drop_runs_standard (the driver path).
 set_tests_properties(corrected_drop_runs_corrected corrected_drop_runs_standard_corrected
-  density_diffusion_dam_break_standard_corrected hydrostatic_column_corrected PROPERTIES LABELS sanitizer_repeat)
+  density_diffusion_dam_break_standard_corrected density_diffusion_dam_break_corrected density_diffusion_drop
+  hydrostatic_column_corrected PROPERTIES LABELS sanitizer_repeat)
 
 # Byte-for-byte references written by the release preset's build (golden/golden_outputs_test.cpp):
 # other flags (the sanitizer preset has no -march=native, hence no FMA contraction) give other
