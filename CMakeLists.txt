@@ -35,10 +35,7 @@ target_compile_options(molsph_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
   # GCC 12 false positives at -O3 inside libstdc++ and Eigen's AVX-512 code, not in molsph's:
   # -Wrestrict on std::string concatenation (GCC bug 105329) and -Wmaybe-uninitialized in
   # avx512fintrin.h. The sanitizer preset and the tests cover what these would catch.
-  # -Wstringop-overflow: the same kind of false positive in libstdc++'s operator+(const char*,
-  # std::string&&) (a "bound between 2^63 and 2^64" for a memcpy of a literal), reported at 27
-  # places once the standard headers come from the precompiled header (MOLSPH_PCH), none in molsph.
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict -Wno-maybe-uninitialized -Wno-stringop-overflow>
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict -Wno-maybe-uninitialized>
   # Without OpenMP (the sanitizer preset) the parallel-for pragmas are meant to be ignored.
   $<$<NOT:$<BOOL:${MOLSPH_OPENMP}>>:-Wno-unknown-pragmas>)
 
