@@ -10,7 +10,7 @@ option(MOLSPH_BUILD_TESTS "Build the Boost.Test suite" ON)
 option(MOLSPH_NATIVE "Optimise for the build machine (-march=native)" ON)
 option(MOLSPH_OPENMP "Parallelise the right-hand side with OpenMP" ON)
 option(MOLSPH_FUZZ "Build the libFuzzer target for the input parsers (clang)" OFF)
-option(MOLSPH_PCH "Precompile the heavy third-party headers (Eigen, fmt, Boost.Test) per target" ON)
+option(MOLSPH_PCH "Precompile the heavy third-party headers (Eigen, fmt, Boost.Test) per target" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -66,8 +66,11 @@ target_compile_definitions(molsph_core PUBLIC
   $<$<BOOL:${MOLSPH_OPENMP}>:MOLSPH_HAVE_OPENMP>)
 
 # Every translation unit parses Eigen, fmt and the standard headers; precompiled once per target
-# they cost one parse instead of one per file (CI builds everything twice, release and sanitizers).
-# Each file still includes what it uses: MOLSPH_PCH=OFF must build too.
+# they cost one parse instead of one per file. On in the sanitizer preset (CI's slowest build), off
+# by default: at -O3, GCC 12 reports its std::string operator+ false positives (-Wstringop-overflow,
+# -Warray-bounds, 27-30 of them, all inside libstdc++) for headers read from a precompiled header,
+# and the release build stays warning-free without switching those warnings off. Each file still
+# includes what it uses: both settings build.
 set(MOLSPH_PRECOMPILED_HEADERS <algorithm> <cmath> <filesystem> <memory> <string> <utility> <vector>
   <Eigen/Core> <fmt/format.h>)
 if(MOLSPH_PCH)
