@@ -62,3 +62,11 @@ set_tests_properties(corrected_drop_runs_corrected corrected_drop_runs_standard_
 # other flags (the sanitizer preset has no -march=native, hence no FMA contraction) give other
 # last digits, so that preset leaves them out.
 set_tests_properties(golden_outputs PROPERTIES LABELS release_bits)
+
+# Without OpenMP (the sanitizer preset) thread_determinism has nothing to compare: its 1- and
+# 2-thread runs are the same serial code. Its enable_if<kHaveOpenMP> does not stop it here, since
+# Boost.Test runs a disabled suite that --run_test names explicitly, as CTest does (measured: the
+# sanitizer phase spent 337 s on it). CTest disables it instead; the release suite runs it.
+if(NOT MOLSPH_OPENMP)
+  set_tests_properties(thread_determinism PROPERTIES DISABLED TRUE)
+endif()
