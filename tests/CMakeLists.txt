@@ -54,9 +54,19 @@ endforeach()
 #     same scene, driver and diffusion code; density_diffusion tests the term itself.
 #   density_diffusion_drop (44 s): the drop with the corrected formulations and their diffusion
 #     by corrected_sph (the default variants) and corrected_drop_runs_standard (the driver path).
+#   density_diffusion_column (part of the 200 s density_diffusion took under ASan): column runs of
+#     the term the density_diffusion cases test; the dam-break scene with it by energy_rate.
+#   runaway_guard_stable_runs (most of the 346 s runaway_guard took): nine stable physics runs that
+#     the guard must not stop; its code runs in every sanitized driver run and in runaway_guard.
+#   hydrostatic_column: the standard-SPH column runs to 2 s; the probe code by pressure_probe and
+#     the probe specs by the hostile suites, the tank by dam_break.
+#   corrected_drop_runs_standard (86 s): the drop through the binary with each integrator; the
+#     integrators' code by integrator_order (every table, in process), the driver by resume,
+#     command_line and the hostile suites.
 set_tests_properties(corrected_drop_runs_corrected corrected_drop_runs_standard_corrected
   density_diffusion_dam_break_standard_corrected density_diffusion_dam_break_corrected density_diffusion_drop
-  hydrostatic_column_corrected PROPERTIES LABELS sanitizer_repeat)
+  hydrostatic_column_corrected density_diffusion_column runaway_guard_stable_runs hydrostatic_column
+  corrected_drop_runs_standard PROPERTIES LABELS sanitizer_repeat)
 
 # Byte-for-byte references written by the release preset's build (golden/golden_outputs_test.cpp):
 # other flags (the sanitizer preset has no -march=native, hence no FMA contraction) give other

@@ -267,6 +267,33 @@ BOOST_AUTO_TEST_CASE(a_blown_up_drop_stops_soon) {
   BOOST_TEST(std::stol(json_value(s_off, "steps")) > 10 * steps_on);
 }
 
+// --max-wall-seconds: exit 3, status interrupted, a checkpoint; the resumed run ends as an
+// uninterrupted one, bit for bit (a fixed-step run).
+BOOST_AUTO_TEST_CASE(max_wall_seconds_stops_resumably) {
+  const fs::path a = fresh_dir("wall_limit_uninterrupted"), b = fresh_dir("wall_limit_stopped");
+  const std::string common =
+      "run elliptical-drop --set particles=300 --dt 2e-7 --t-end 0.004 --output-every 0.0004 --vtk off --quiet";
+  BOOST_REQUIRE_EQUAL(run_molsph(common + " --output " + a.string()).status, 0);
+  const auto r = run_molsph(common + " --max-wall-seconds 0.3 --output " + b.string());
+  BOOST_REQUIRE_MESSAGE(r.status == 3, r.output);
+  BOOST_TEST(r.output.find("--max-wall-seconds limit of 0.3 s") != std::string::npos, r.output);
+  BOOST_TEST(json_value(read_file(b / "summary.json"), "status") == "\"interrupted\"");
+  BOOST_REQUIRE(fs::exists(b / "checkpoint"));
+  // The limit belongs to the invocation: not recorded, so the resume runs to the end.
+  BOOST_TEST(read_file(b / "config.toml").find("max_wall_seconds") == std::string::npos);
+  const auto resumed = run_molsph("resume " + b.string() + " --quiet --max-wall-seconds 600");
+  BOOST_REQUIRE_MESSAGE(resumed.status == 0, resumed.output);
+  BOOST_TEST(read_file(a / "final.csv") == read_file(b / "final.csv"));
+  BOOST_TEST(run_molsph(common + " --max-wall-seconds -1 --output " + b.string()).status == 2);
+}
+
+BOOST_AUTO_TEST_SUITE_END()
+
+// The stable runs, a suite of their own so that the sanitizer preset can leave these nine
+// physics runs out (label sanitizer_repeat in tests/CMakeLists.txt): the guard's code runs in
+// every sanitized run through the driver and in the cases above.
+BOOST_AUTO_TEST_SUITE(runaway_guard_stable_runs)
+
 struct StableCase {
   const char* scene;
   const char* formulation;
@@ -294,26 +321,6 @@ BOOST_DATA_TEST_CASE(stable_runs_are_not_stopped, bdata::make(kStable), c) {
   const std::string summary = read_file(dir / "summary.json");
   BOOST_TEST(std::stod(json_value(summary, "largest_energy_rise")) < 0.5);
   BOOST_TEST(std::stod(json_value(summary, "smallest_step_ratio")) > 1e-3);
-}
-
-// --max-wall-seconds: exit 3, status interrupted, a checkpoint; the resumed run ends as an
-// uninterrupted one, bit for bit (a fixed-step run).
-BOOST_AUTO_TEST_CASE(max_wall_seconds_stops_resumably) {
-  const fs::path a = fresh_dir("wall_limit_uninterrupted"), b = fresh_dir("wall_limit_stopped");
-  const std::string common =
-      "run elliptical-drop --set particles=300 --dt 2e-7 --t-end 0.004 --output-every 0.0004 --vtk off --quiet";
-  BOOST_REQUIRE_EQUAL(run_molsph(common + " --output " + a.string()).status, 0);
-  const auto r = run_molsph(common + " --max-wall-seconds 0.3 --output " + b.string());
-  BOOST_REQUIRE_MESSAGE(r.status == 3, r.output);
-  BOOST_TEST(r.output.find("--max-wall-seconds limit of 0.3 s") != std::string::npos, r.output);
-  BOOST_TEST(json_value(read_file(b / "summary.json"), "status") == "\"interrupted\"");
-  BOOST_REQUIRE(fs::exists(b / "checkpoint"));
-  // The limit belongs to the invocation: not recorded, so the resume runs to the end.
-  BOOST_TEST(read_file(b / "config.toml").find("max_wall_seconds") == std::string::npos);
-  const auto resumed = run_molsph("resume " + b.string() + " --quiet --max-wall-seconds 600");
-  BOOST_REQUIRE_MESSAGE(resumed.status == 0, resumed.output);
-  BOOST_TEST(read_file(a / "final.csv") == read_file(b / "final.csv"));
-  BOOST_TEST(run_molsph(common + " --max-wall-seconds -1 --output " + b.string()).status == 2);
 }
 
 BOOST_AUTO_TEST_SUITE_END()

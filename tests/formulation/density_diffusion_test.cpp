@@ -204,6 +204,12 @@ BOOST_DATA_TEST_CASE(volume_weighted_sum_is_conserved, bdata::make(kFormulations
   BOOST_TEST(std::abs(sum) < 1e-12 * abs_sum);
 }
 
+BOOST_AUTO_TEST_SUITE_END()
+
+// The column runs, a suite of their own so that the sanitizer preset can leave them out (label
+// sanitizer_repeat in tests/CMakeLists.txt): the term's code is the one the cases above test.
+BOOST_AUTO_TEST_SUITE(density_diffusion_column)
+
 // The hydrostatic start of a full-width column (the dam-break scene with column_width =
 // tank_length, dx = 0.1 m, 40 x 20 particles, H = 2 m), v = 0: drho/dt is D_i alone. In the
 // interior (more than 4h from every edge of the fluid, so that i's and every neighbour's
