@@ -60,12 +60,15 @@ endforeach()
 #     the guard must not stop; its code runs in every sanitized driver run and in runaway_guard.
 #   hydrostatic_column: the standard-SPH column runs to 2 s; the probe code by pressure_probe and
 #     the probe specs by the hostile suites, the tank by dam_break.
+#   hydrostatic_column_corrected_dummy_walls: the dummy walls with both corrected formulations by
+#     dummy_wall (set-up and first right-hand side) and dam_break_dummy_walls (short runs).
 #   corrected_drop_runs_standard (86 s): the drop through the binary with each integrator; the
 #     integrators' code by integrator_order (every table, in process), the driver by resume,
 #     command_line and the hostile suites.
 set_tests_properties(corrected_drop_runs_corrected corrected_drop_runs_standard_corrected
   density_diffusion_dam_break_standard_corrected density_diffusion_dam_break_corrected density_diffusion_drop
   hydrostatic_column_corrected density_diffusion_column runaway_guard_stable_runs hydrostatic_column
+  hydrostatic_column_corrected_dummy_walls
   corrected_drop_runs_standard PROPERTIES LABELS sanitizer_repeat)
 
 # Byte-for-byte references written by the release preset's build (golden/golden_outputs_test.cpp):

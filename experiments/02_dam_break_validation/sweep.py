@@ -21,10 +21,12 @@ library versions, copied from summary.json. The runs go through experiments/lib/
 (binary: $MOLSPH, default build/release/molsph), as in the other sweeps.
 
 usage: /usr/bin/python3 sweep.py [--quick] [--out DIR] [--reuse] [--formulations A,B]
-                                 [--spacings DX,DX] [--T-end T]
+                                 [--spacings DX,DX] [--T-end T] [--walls lennard-jones|dummy]
   --quick   two coarse spacings (0.1, 0.05) and T = 4 only: a smoke test for CI (~1 min)
   --formulations, --spacings, --T-end: a subset, e.g. the corrected formulations at dx = 0.04 and
             0.02 to T = 4 (their dx = 0.01 runs at their default step take hours on one core)
+  --walls   the wall model of every run (default lennard-jones, the paper's); `dummy` adds
+            `--set walls=dummy` and names it in the runs' folders and the CSVs' settings column
 """
 import argparse
 import csv
@@ -147,7 +149,10 @@ def main():
     ap.add_argument("--T-end", type=float, dest="T_end",
                     help="dimensionless end time T = t sqrt(2 g / L) (default: the scene's 8; quick 4); the "
                          "compared points end at T = 2.55, so T = 4 gives the same deviation table")
+    ap.add_argument("--walls", choices=["lennard-jones", "dummy"], default="lennard-jones",
+                    help="wall model of every run (--set walls=...)")
     args = ap.parse_args()
+    walls = () if args.walls == "lennard-jones" else (f"walls={args.walls}",)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "mode").write_text("quick\n" if args.quick else "full\n")
@@ -178,11 +183,12 @@ def main():
                 # The default case doubles as the performance measurement: sampled at 499 Hz in
                 # user space (perf's overhead at this rate is well under 1 %).
                 prefix = ("perf", "record", "-q", "-F", "499", "--all-user", "-o", str(out / "perf.data"), "--")
-            runs[(f, dx, "")] = dam_break(out, f, dx, t_end, crashes, prefix, reuse=args.reuse and not prefix)
+            runs[(f, dx, " ".join(walls))] = dam_break(out, f, dx, t_end, crashes, prefix, walls,
+                                                       reuse=args.reuse and not prefix)
     # Sensitivity of the front to the scene's choice alpha = 0.1: the default case at the paper's 0.01.
     # (The corrected formulations run at their own default step: since issue 11 the step rule
     # divides by the correction's amplification, so the CFL 0.1 runs this sweep added are gone.)
-    if not args.quick and "standard" in forms and 0.02 in spacings:
+    if not args.quick and "standard" in forms and 0.02 in spacings and not walls:
         runs[("standard", 0.02, "alpha=0.01")] = dam_break(out, "standard", 0.02, t_end, crashes, (), ("alpha=0.01",),
                                                            reuse=args.reuse)
 
@@ -223,14 +229,14 @@ def main():
     # the finest front reaches the far wall.
     finest = min(spacings)
     for f in forms:
-        ref = runs[(f, finest, "")]
+        ref = runs[(f, finest, " ".join(walls))]
         rt = [float(x["T"]) for x in ref["series"]]
         rz = [float(x["Z"]) for x in ref["series"]]
         t_lim = float(ref["summary"].get("T_front_at_far_wall", -1.0))
         for dx in spacings:
             if dx == finest:
                 continue
-            r = runs[(f, dx, "")]
+            r = runs[(f, dx, " ".join(walls))]
             diffs = []
             for x in r["series"]:
                 T = float(x["T"])

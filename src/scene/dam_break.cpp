@@ -140,6 +140,66 @@ Vectors2 boundary_particles(const DamBreakGeometry& g) {
   return out;
 }
 
+Vectors2 dummy_wall_particles(const DamBreakGeometry& g, int layers, Vectors2* normals) {
+  g.validate();
+  const double dx = g.dx, L = g.tank_length, top = g.tank_height;
+  const double floor_end = g.slope ? g.slope_start : L;
+  const double far_base = g.slope_height(L);  // where the far wall starts (the slope's top)
+  const double depth = static_cast<double>(layers) * dx;
+  const auto count = [&](double length) { return static_cast<long>(std::ceil(length / dx - 1e-9)); };
+  // The surfaces bounding the fluid's region, in tie-breaking order, and each one's lattice:
+  // origin + (i + 1/2) dx t + (k + 1/2) dx n, n pointing into the solid, i from -layers (the
+  // corner blocks) to past the surface's end by `layers`.
+  struct Surface {
+    Eigen::Vector2d a, b;  // the segment
+    Eigen::Vector2d t, n;  // lattice directions along and into the solid
+  };
+  std::vector<Surface> surfaces = {
+      {{0.0, 0.0}, {0.0, top}, {0.0, 1.0}, {-1.0, 0.0}},            // back wall
+      {{0.0, 0.0}, {floor_end, 0.0}, {1.0, 0.0}, {0.0, -1.0}},      // floor
+  };
+  if (g.slope) {
+    const double a = g.slope_angle_deg * std::numbers::pi / 180.0;
+    surfaces.push_back({{g.slope_start, 0.0}, {L, far_base}, {std::cos(a), std::sin(a)}, {std::sin(a), -std::cos(a)}});
+  }
+  surfaces.push_back({{L, far_base}, {L, top}, {0.0, 1.0}, {1.0, 0.0}});  // far wall
+  const auto in_solid = [&](const Eigen::Vector2d& p) {
+    return p.x() < 0.0 || p.x() > L || p.y() < g.slope_height(p.x()) || (p.y() < 0.0);
+  };
+  std::vector<Eigen::Vector2d> pts, into_fluid;
+  const double tie = 1e-9 * dx;
+  for (std::size_t f = 0; f < surfaces.size(); ++f) {
+    const Surface& s = surfaces[f];
+    const long along = count((s.b - s.a).norm());
+    for (long i = -layers; i < along + layers; ++i)
+      for (long k = 0; k < layers; ++k) {
+        const Eigen::Vector2d p = s.a + ((static_cast<double>(i) + 0.5) * dx) * s.t +
+                                  ((static_cast<double>(k) + 0.5) * dx) * s.n;
+        if (p.y() > top || !in_solid(p)) continue;
+        // The surface nearest to p (the first within `tie` of the nearest) owns it.
+        double nearest = kInf;
+        for (const Surface& o : surfaces)
+          nearest = std::min(nearest, segment_distance(p.x(), p.y(), o.a.x(), o.a.y(), o.b.x(), o.b.y()));
+        if (!(nearest < depth)) continue;
+        std::size_t owner = 0;
+        while (segment_distance(p.x(), p.y(), surfaces[owner].a.x(), surfaces[owner].a.y(), surfaces[owner].b.x(),
+                                surfaces[owner].b.y()) > nearest + tie)
+          ++owner;
+        if (owner == f) {
+          pts.push_back(p);
+          into_fluid.push_back(-s.n);
+        }
+      }
+  }
+  Vectors2 out(2, static_cast<long>(pts.size()));
+  for (std::size_t k = 0; k < pts.size(); ++k) out.col(static_cast<long>(k)) = pts[k];
+  if (normals) {
+    normals->resize(2, out.cols());
+    for (std::size_t k = 0; k < pts.size(); ++k) normals->col(static_cast<long>(k)) = into_fluid[k];
+  }
+  return out;
+}
+
 TankPlace tank_place(const DamBreakGeometry& g, double x, double y) {
   if (y > g.tank_height) return TankPlace::escaped;
   const double o = g.wall_offset();
@@ -166,9 +226,15 @@ std::string TankContainment::violation(const Eigen::Matrix<double, 2, 1>& x) con
 
 DamBreakDiagnostics::DamBreakDiagnostics(const DamBreakGeometry& geometry, double gravity,
                                          std::shared_ptr<const SphModel<2>> model, Vectors2 boundary,
-                                         LennardJonesLaw law)
-    : g_(geometry), gravity_(gravity), model_(std::move(model)), wall_(boundary, law),
-      boundary_count_(boundary.cols()) {}
+                                         std::optional<LennardJonesLaw> law, int dummy_layers)
+    : g_(geometry), gravity_(gravity), model_(std::move(model)), dummy_layers_(dummy_layers),
+      boundary_count_(boundary.cols()) {
+  if (law) wall_.emplace(std::move(boundary), *law);
+}
+
+double DamBreakDiagnostics::wall_energy(const ConstStateView<2>& y) const {
+  return wall_ ? wall_->potential_energy(y, model_->mass) : 0.0;
+}
 
 double DamBreakDiagnostics::mechanical_energy(const ConstStateView<2>& y) const {
   const auto& m = model_->mass;
@@ -181,7 +247,7 @@ double DamBreakDiagnostics::stored_energy(const ConstStateView<2>& y) const {
   const auto& m = model_->mass;
   double e = 0.0;
   for (long i = 0; i < y.particles(); ++i) e += m[i] * model_->eos.internal_energy(y.rho[i]);
-  return e + wall_.potential_energy(y, m);
+  return e + wall_energy(y);
 }
 
 EnergyScale DamBreakDiagnostics::energy_scale(const ConstStateView<2>& y0) const {
@@ -219,7 +285,7 @@ std::vector<double> DamBreakDiagnostics::measure(double t, const ConstStateView<
   }
   const double L = g_.column_width;
   const double T = t * std::sqrt(2.0 * gravity_ / L);
-  last_ = {T, front, front / L, column, column / g_.column_height, ke, pe, wall_.potential_energy(y, m), ie,
+  last_ = {T, front, front / L, column, column / g_.column_height, ke, pe, wall_energy(y), ie,
            energy_rate, static_cast<double>(penetrated), static_cast<double>(escaped)};
   if (g_.slope) last_.push_back(runup);
   max_penetrated_ = std::max(max_penetrated_, static_cast<double>(penetrated));
@@ -233,12 +299,14 @@ std::vector<double> DamBreakDiagnostics::measure(double t, const ConstStateView<
 }
 
 std::vector<std::pair<std::string, double>> DamBreakDiagnostics::summary() const {
-  std::vector<std::pair<std::string, double>> s = {
-      {"boundary_particles", static_cast<double>(boundary_count_)},
-      {"boundary_spacing", g_.boundary_spacing()},
-      {"lj_D_used", wall_.law().D},
-      {"lj_r0_used", wall_.law().r0},
-      {"dx", g_.dx}};
+  std::vector<std::pair<std::string, double>> s = {{"boundary_particles", static_cast<double>(boundary_count_)}};
+  if (wall_)
+    s.insert(s.end(), {{"boundary_spacing", g_.boundary_spacing()},
+                       {"lj_D_used", wall_->law().D},
+                       {"lj_r0_used", wall_->law().r0}});
+  else
+    s.insert(s.end(), {{"boundary_spacing", g_.dx}, {"dummy_wall_layers", static_cast<double>(dummy_layers_)}});
+  s.emplace_back("dx", g_.dx);
   if (last_.empty()) return s;
   s.insert(s.end(), {{"T", last_[0]},
                      {"front", last_[1]},
@@ -311,6 +379,13 @@ void DamBreakScene::declare_water_and_wall_parameters(ParameterSet& p) {
                  "sound speed c0 = c0_factor * sqrt(2 g H): ten times the largest free-fall speed keeps "
                  "density variations near 1 % (Monaghan 1994)");
   p.declare_real("h_factor", 1.3, 0.5, 4.0, "smoothing length h in units of dx");
+  p.declare_choice("walls", "lennard-jones", {"lennard-jones", "dummy"},
+                   "wall model: lennard-jones (the paper's eq. 40, a force from one line of boundary particles) or "
+                   "dummy (Adami et al. 2012: layers of wall particles inside every sum, pressure extrapolated "
+                   "from the fluid)");
+  p.declare_choice("wall_slip", "no", {"no", "free"},
+                   "dummy walls' velocity: no (zero: a no-slip wall) or free (the tangential part of the fluid's "
+                   "mean velocity near each wall particle: no normal flow, no shear)");
   p.declare_real("lj_D", 0.0, 0.0, 1.0e9, "wall strength D of eq. 40, m^2/s^2; 0 (default): 5 g H, the paper's");
   p.declare_real("lj_r0", 0.0, 0.0, 1.0e3, "wall-force reach r0 of eq. 40, m; 0 (default): dx, the paper's");
   p.declare_choice("wall_failure", "stop", {"stop", "count"},
@@ -334,6 +409,23 @@ void DamBreakScene::set_viscosity_defaults(ParameterSet& p) {
   viscosity.set_defaults(p);
 }
 
+double DamBreakScene::wall_reach(const ParameterSet& p, double dx) {
+  if (p.choice("walls") == "dummy") {
+    // The containment lines of the tank are r0 - dx/2 behind the surfaces: with r0 = dx they run
+    // through the first layer of dummy particles, as they run through the Lennard-Jones particles.
+    // Values other than the defaults only: a config.toml lists every key with its value.
+    for (const char* key : {"lj_D", "lj_r0"})
+      if (p.real(key) != 0.0)
+        throw InputError(fmt::format("{} = {} applies to walls = lennard-jones only; this run has walls = dummy", key,
+                                     p.real(key)));
+    return dx;
+  }
+  if (p.choice("wall_slip") != "no")
+    throw InputError("wall_slip = free applies to walls = dummy only; the Lennard-Jones walls' central force is "
+                     "free-slip already");
+  return p.real("lj_r0") > 0.0 ? p.real("lj_r0") : dx;
+}
+
 DamBreakGeometry DamBreakScene::geometry(const ParameterSet& p) const {
   DamBreakGeometry g;
   g.column_width = p.real("column_width");
@@ -341,7 +433,7 @@ DamBreakGeometry DamBreakScene::geometry(const ParameterSet& p) const {
   g.tank_length = p.real("tank_length");
   g.tank_height = p.real("tank_height");
   g.dx = p.real("dx");
-  g.r0 = p.real("lj_r0") > 0.0 ? p.real("lj_r0") : g.dx;
+  g.r0 = wall_reach(p, g.dx);
   g.slope = slope_;
   if (slope_) {
     g.slope_start = p.real("slope_start");
@@ -392,15 +484,32 @@ SceneSetup<2> DamBreakScene::build(const ParameterSet& p) const {
     }
   model->mass = s.rho * (dx * dx);  // each particle owns a dx^2 cell of the column at its density
 
-  s.boundary = boundary_particles(g);
   s.forces.push_back(std::make_unique<Gravity<2>>(Gravity<2>::downward(grav)));
-  s.forces.push_back(std::make_unique<LennardJonesWall<2>>(s.boundary, law));
   s.model = model;
+  s.velocity_scale = v_max;
+  s.length_scale = H;
+  if (p.choice("walls") == "dummy") {
+    // Layers to the depth of the kernel support 2h (3 for h = 1.3 dx).
+    const int layers = static_cast<int>(std::ceil(2.0 * model->h / dx - 1e-9));
+    auto walls = std::make_shared<DummyWallParticles<2>>();
+    walls->x = dummy_wall_particles(g, layers, &walls->n);
+    walls->mass = eos.rho0 * dx * dx;
+    walls->gravity << 0.0, -grav;
+    walls->layers = layers;
+    walls->free_slip = p.choice("wall_slip") == "free";
+    s.boundary = walls->x;
+    s.dummy_walls = walls;
+    s.layout_note = fmt::format("{} fluid particles on a {} x {} lattice (dx = {:.6g} m), {} dummy wall particles "
+                                "in {} layers",
+                                n, nx, ny, dx, s.boundary.cols(), layers);
+    s.diagnostics = std::make_unique<DamBreakDiagnostics>(g, grav, model, s.boundary, std::nullopt, layers);
+    return s;
+  }
+  s.boundary = boundary_particles(g);
+  s.forces.push_back(std::make_unique<LennardJonesWall<2>>(s.boundary, law));
   s.layout_note = fmt::format("{} fluid particles on a {} x {} lattice (dx = {:.6g} m), {} boundary particles at "
                               "spacing <= {:.6g} m",
                               n, nx, ny, dx, s.boundary.cols(), g.boundary_spacing());
-  s.velocity_scale = v_max;
-  s.length_scale = H;
   s.diagnostics = std::make_unique<DamBreakDiagnostics>(g, grav, model, s.boundary, law);
   return s;
 }

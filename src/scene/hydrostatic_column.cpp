@@ -93,7 +93,7 @@ DamBreakGeometry HydrostaticColumnScene::geometry(const ParameterSet& p) const {
   g.tank_length = g.column_width;  // the tank is exactly the column's width: nothing can flow
   g.tank_height = p.real("tank_height");
   g.dx = p.real("dx");
-  g.r0 = p.real("lj_r0") > 0.0 ? p.real("lj_r0") : g.dx;
+  g.r0 = wall_reach(p, g.dx);
   g.slope = false;
   g.validate();
   return g;

@@ -1,8 +1,10 @@
 #include "molsph/system/make_system.hpp"
 
+#include <type_traits>
 #include <utility>
 
 #include "molsph/formulation/registry.hpp"
+#include "molsph/kernel/registry.hpp"
 #include "molsph/neighbour/registry.hpp"
 #include "molsph/scene/particle_order.hpp"
 
@@ -28,9 +30,21 @@ template <int Dim>
 std::unique_ptr<SphSystem<Dim>> make_system(SceneSetup<Dim>& setup, const SystemChoices& choices,
                                             const ParameterSet& parameters) {
   const double support = 2.0 * setup.model->h;
+  std::unique_ptr<WallParticlesInSums<Dim>> walls;
+  if (setup.dummy_walls) {
+    const SphModel<Dim>& m = *setup.model;
+    auto rule = with_kernel<Dim>(choices.kernel, [&](auto* k) -> std::shared_ptr<const WallStateRule<Dim>> {
+      using K = std::remove_pointer_t<decltype(k)>;
+      return std::make_shared<AdamiWallPressure<Dim, K>>(m.h, m.eos, setup.dummy_walls);
+    });
+    walls = std::make_unique<WallParticlesInSums<Dim>>(m, *setup.dummy_walls, std::move(rule));
+  }
+  // With walls in the sums the formulation is made for fluid and walls together.
+  const SphModel<Dim>& formulation_model = walls ? *walls->model() : *setup.model;
   auto system = std::make_unique<SphSystem<Dim>>(
-      setup.model, make_formulation<Dim>(choices.formulation, choices.kernel, *setup.model, parameters),
-      make_neighbour_search<Dim>(choices.neighbour_search), support, choices.neighbour_skin * support);
+      setup.model, make_formulation<Dim>(choices.formulation, choices.kernel, formulation_model, parameters),
+      make_neighbour_search<Dim>(choices.neighbour_search), support, choices.neighbour_skin * support,
+      std::move(walls));
   for (auto& f : setup.forces) system->add_body_force(std::move(f));
   setup.forces.clear();
   return system;
@@ -39,9 +53,10 @@ std::unique_ptr<SphSystem<Dim>> make_system(SceneSetup<Dim>& setup, const System
 template <int Dim>
 std::unique_ptr<EnergyRateProbe<Dim>> make_energy_rate_probe(const SphSystem<Dim>& system, const SystemChoices& choices,
                                                              const ParameterSet& parameters) {
+  const auto* walls = system.walls_in_sums();
   return std::make_unique<EnergyRateProbe<Dim>>(
-      make_formulation<Dim>(choices.formulation, choices.kernel, system.model(), parameters),
-      make_neighbour_search<Dim>(choices.neighbour_search), system.neighbour_lists().radius());
+      make_formulation<Dim>(choices.formulation, choices.kernel, walls ? *walls->model() : system.model(), parameters),
+      make_neighbour_search<Dim>(choices.neighbour_search), system.neighbour_lists().radius(), walls);
 }
 
 template <int Dim>

@@ -59,7 +59,7 @@ SceneSetup<2> drop_setup(const std::string& formulation, ParameterSet& p) {
 }
 
 Outcome run(const std::string& formulation, const std::string& integrator, bool adaptive, int threads,
-            bool dam_break = false) {
+            bool dam_break = false, const std::string& walls = "lennard-jones") {
   set_threads(threads);
   ParameterSet p;
   SceneSetup<2> s;
@@ -68,6 +68,7 @@ Outcome run(const std::string& formulation, const std::string& integrator, bool 
     declare_formulation_parameters(formulation, p);
     scene.declare_parameters(p);
     p.set("dx", "0.04");
+    p.set("walls", walls);
     s = scene.build(p);
   } else {
     s = drop_setup(formulation, p);
@@ -125,6 +126,18 @@ BOOST_DATA_TEST_CASE(one_and_two_threads_agree_bit_for_bit, bdata::make(formulat
 BOOST_AUTO_TEST_CASE(dam_break_one_and_two_threads_agree_bit_for_bit) {
   const Outcome a = run("standard", "modified-euler", false, 1, true);
   const Outcome b = run("standard", "modified-euler", false, 2, true);
+  BOOST_TEST(a.stats.steps > 10);
+  BOOST_TEST(a.stats.steps == b.stats.steps);
+  BOOST_REQUIRE_EQUAL(a.y.size(), b.y.size());
+  BOOST_TEST(std::memcmp(a.y.data(), b.y.data(), a.y.size() * sizeof(double)) == 0);
+}
+
+// Dummy walls (their state filled in parallel over the wall particles, the fluid's rows of the
+// formulation on fluid and walls together), every formulation.
+BOOST_DATA_TEST_CASE(dam_break_dummy_walls_one_and_two_threads_agree_bit_for_bit, bdata::make(formulation_names()),
+                     formulation) {
+  const Outcome a = run(formulation, "modified-euler", false, 1, true, "dummy");
+  const Outcome b = run(formulation, "modified-euler", false, 2, true, "dummy");
   BOOST_TEST(a.stats.steps > 10);
   BOOST_TEST(a.stats.steps == b.stats.steps);
   BOOST_REQUIRE_EQUAL(a.y.size(), b.y.size());

@@ -43,6 +43,7 @@ struct Case {
   const char* formulation = "standard";
   bool vtk = false;
   const char* probes = nullptr;  // --probe, ';'-joined: the p_NAME columns must resume bit for bit too
+  const char* walls = "lennard-jones";  // the dam-break scenes' wall model
 };
 
 std::ostream& operator<<(std::ostream& os, const Case& c) { return os << c.name; }
@@ -59,6 +60,12 @@ const Case kFixedStep[] = {
     {"dam_break_slope", "dam-break-slope", "modified-euler", StepControl::Mode::cfl, 0.3, false},
     {"hydrostatic_column_probes", "hydrostatic-column", "modified-euler", StepControl::Mode::cfl, 0.3, false,
      "standard", false, "floor=0.5,0.1;top=0.5,1.95"},
+    // Dummy walls: the walls' state is rebuilt from the fluid's at every evaluation, and the
+    // filtered neighbour list after every rebuild of the Verlet list, so a resume starts them fresh.
+    {"dam_break_dummy_walls", "dam-break", "modified-euler", StepControl::Mode::cfl, 0.3, false, "standard", false,
+     nullptr, "dummy"},
+    {"dam_break_dummy_walls_corrected", "dam-break", "modified-euler", StepControl::Mode::cfl, 0.3, false,
+     "corrected", false, nullptr, "dummy"},
 };
 
 RunOptions options(const Case& c, const fs::path& dir) {
@@ -72,7 +79,7 @@ RunOptions options(const Case& c, const fs::path& dir) {
   if (std::string(c.scene) == "elliptical-drop") {
     o.assignments = {"particles=300"};
   } else {
-    o.assignments = {"dx=0.1"};
+    o.assignments = {"dx=0.1", std::string("walls=") + c.walls};
     o.t_end = 0.4;
   }
   // 20 outputs, not the default 100: a run's time here is mostly the fsync of each output.

@@ -68,7 +68,7 @@ BOOST_AUTO_TEST_CASE(xsph_smooths_towards_the_neighbours_and_keeps_a_uniform_vel
   NeighbourList nl;
   BruteForceSearch<2>().build(y.x, 0.2, nl);
   XsphParameters p;
-  XsphMonaghan1989<2> xsph(p, n);
+  XsphMonaghan1989<2> xsph(p, n, n);
   y.v.setConstant(2.0);
   xsph.prepare(kernel, m, ConstStateView<2>(y), nl);
   BOOST_TEST((xsph.velocity(y) - y.v).cwiseAbs().maxCoeff() == 0.0);
@@ -80,7 +80,7 @@ BOOST_AUTO_TEST_CASE(xsph_smooths_towards_the_neighbours_and_keeps_a_uniform_vel
   BOOST_TEST(u(0, 0) > 0.0);
   BOOST_TEST(u(0, 2) > 0.0);
   BOOST_TEST(u(0, 0) == u(0, 2));
-  BOOST_TEST((NoXsph<2>(p, n).velocity(y) - y.v).cwiseAbs().maxCoeff() == 0.0);
+  BOOST_TEST((NoXsph<2>(p, n, n).velocity(y) - y.v).cwiseAbs().maxCoeff() == 0.0);
 }
 
 BOOST_AUTO_TEST_SUITE_END()

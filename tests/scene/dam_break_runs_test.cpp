@@ -3,6 +3,7 @@
 // runs it beside the set-up suite (dam_break_test.cpp).
 #include <boost/test/unit_test.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -156,3 +157,53 @@ BOOST_AUTO_TEST_CASE(a_full_width_column_stays_at_rest) {
 }
 
 BOOST_AUTO_TEST_SUITE_END()
+
+// Dummy walls (walls = dummy, wall/adami_dummy_wall.hpp) hold every formulation at its defaults,
+// flat and with the slope, through the driver: coarse (dx = 0.1) and short (t = 0.5 s, T = 2.2,
+// the front near x = 2.5, on the slope's foot with the slope). No particle through a wall or over
+// it (the containment would stop the run), the front advances as with the Lennard-Jones walls
+// (Z > 2 at the end), and the total energy never exceeds its initial value by more than 2 % of
+// the initial potential energy (issue 11's bound; the walls store no energy, so kinetic +
+// potential + internal is all of it). A suite of its own: nine runs, beside the others in CTest.
+BOOST_AUTO_TEST_SUITE(dam_break_dummy_walls)
+
+BOOST_AUTO_TEST_CASE(every_formulation_short_coarse_run) {
+  for (const std::string formulation : {"standard", "corrected", "standard-corrected"})
+    for (bool slope : {false, true}) {
+      RunOptions o;
+      o.scene = slope ? "dam-break-slope" : "dam-break";
+      o.formulation = formulation;
+      o.assignments = {"dx=0.1", "walls=dummy"};
+      o.t_end = 0.5;
+      o.output_every = 0.05;
+      o.vtk = false;
+      o.quiet = true;
+      o.output = fs::temp_directory_path() / ("molsph_test_dummy_" + o.scene + "_" + formulation);
+      fs::remove_all(o.output);
+      const RunResult r = run_simulation(o);
+      BOOST_TEST_CONTEXT(formulation << (slope ? ", slope" : ", flat")) {
+        BOOST_TEST(r.status == "ok", r.message);
+        std::vector<std::string> h;
+        const auto rows = read_series(o.output / "series.csv", h);
+        BOOST_REQUIRE(rows.size() == 11u);
+        const auto col = [&](const char* name) { return static_cast<std::size_t>(column_index(h, name)); };
+        const std::size_t Z = col("Z"), ke = col("kinetic_energy"), pe = col("potential_energy"),
+                          we = col("wall_energy"), ie = col("internal_energy");
+        const double e0 = rows.front()[ke] + rows.front()[pe] + rows.front()[ie];
+        double rise = 0.0;
+        for (const auto& row : rows) {
+          BOOST_TEST(row[col("penetrated")] == 0.0);
+          BOOST_TEST(row[col("escaped")] == 0.0);
+          BOOST_TEST(row[we] == 0.0);
+          rise = std::max(rise, row[ke] + row[pe] + row[ie] - e0);
+        }
+        BOOST_TEST_MESSAGE("largest energy rise / PE(0) " << rise / rows.front()[pe] << ", Z at the end "
+                                                          << rows.back()[Z]);
+        BOOST_TEST(rise <= 0.02 * rows.front()[pe]);
+        BOOST_TEST(rows.back()[Z] > 2.0);
+      }
+    }
+}
+
+BOOST_AUTO_TEST_SUITE_END()
+

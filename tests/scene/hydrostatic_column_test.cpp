@@ -3,7 +3,7 @@
 // coarse spacing dx = 0.05 m (20 x 40 particles: seconds a run). The column must stay at rest
 // and the probe must read the hydrostatic pressure.
 //
-// None of the three formulations passes yet; each case is marked with the number of its
+// With the Lennard-Jones walls none of the three formulations passes; each case is marked with the number of its
 // assertions that fail (expected_failures: the case fails if more fail, and Boost reports it
 // when fewer do), with the measured values below, so that a fix shows and a regression fails.
 // The tolerances are not loosened. Measured (Release, modified Euler, CFL 0.3, 2026-12-17):
@@ -23,7 +23,12 @@
 //   standard-corrected:  (same defaults) ok to 2 s; largest speed 0.376 sqrt(g H) (1.67 m/s);
 //                        probe -59.6 % at the end, -56.1 % over the last 0.5 s. Before: unstable at
 //                        t = 0.60 s (runaway energy).
-// What would pass: walls inside the sums (issue 11 item 2, dummy particles), not yet built.
+// With the walls inside the sums (walls = dummy, wall/adami_dummy_wall.hpp) the same checks, same
+// tolerances, measured (2026-12-17): standard largest speed 0.0053 sqrt(g H), probe -1.14 % at the
+// end, -1.07 % over the last 0.5 s: passes. standard-corrected 0.0076, +1.02 %, -0.14 %: passes.
+// corrected 0.038 sqrt(g H) (a mode at the side walls and the floor's centre grows from t = 0.3 s;
+// energy rate negative, so a rearrangement, not an energy source), +0.39 %, +0.06 %: fails the
+// largest speed only (expected_failures(1)).
 #include <boost/test/unit_test.hpp>
 
 #include <algorithm>
@@ -56,13 +61,13 @@ struct Reading {
   double p_mean = 0.0;         // the probe averaged over the outputs of the last 0.5 s, Pa
 };
 
-Reading run_column(const std::string& formulation) {
-  const fs::path dir = fs::temp_directory_path() / ("molsph_hydrostatic_" + formulation);
+Reading run_column(const std::string& formulation, const std::string& walls) {
+  const fs::path dir = fs::temp_directory_path() / ("molsph_hydrostatic_" + formulation + "_" + walls);
   fs::remove_all(dir);
   RunOptions o;
   o.scene = "hydrostatic-column";
   o.formulation = formulation;
-  o.assignments = {"dx=0.05"};
+  o.assignments = {"dx=0.05", "walls=" + walls};
   o.probes = {"floor=0.5,0.05"};
   o.vtk = false;
   o.quiet = true;
@@ -84,15 +89,15 @@ Reading run_column(const std::string& formulation) {
       ++n;
     }
   r.p_mean = n > 0 ? sum / static_cast<double>(n) : std::nan("");  // a run that ended before 1.5 s has none
-  BOOST_TEST_MESSAGE(formulation << ": status " << r.status << ", largest speed / sqrt(g H) = "
+  BOOST_TEST_MESSAGE(formulation << ", " << walls << " walls: status " << r.status << ", largest speed / sqrt(g H) = "
                                  << r.largest_speed / std::sqrt(kG * kH) << ", probe error at the end "
                                  << 100.0 * (r.p_end / (kRho0 * kG * (kH - kProbeY)) - 1.0) << " %, over the last 0.5 s "
                                  << 100.0 * (r.p_mean / (kRho0 * kG * (kH - kProbeY)) - 1.0) << " %");
   return r;
 }
 
-void check_column(const std::string& formulation) {
-  const Reading r = run_column(formulation);
+void check_column(const std::string& formulation, const std::string& walls = "lennard-jones") {
+  const Reading r = run_column(formulation, walls);
   BOOST_TEST(r.status == "ok");
   // A column at rest moves only by its numerical errors: the start's acoustic settling and the
   // walls' spring. 2 % of sqrt(g H) (0.089 m/s) is a fortieth of the free-fall speed sqrt(2 g H)
@@ -117,6 +122,7 @@ BOOST_AUTO_TEST_SUITE(hydrostatic_column)
 // Failing in each case: the largest speed, the mean and the end reading (3 of 4; the status,
 // ok, passes).
 BOOST_AUTO_TEST_CASE(standard, *boost::unit_test::expected_failures(3)) { check_column("standard"); }
+BOOST_AUTO_TEST_CASE(standard_dummy_walls) { check_column("standard", "dummy"); }
 
 BOOST_AUTO_TEST_SUITE_END()
 
@@ -129,5 +135,14 @@ BOOST_AUTO_TEST_CASE(corrected, *boost::unit_test::expected_failures(3)) { check
 BOOST_AUTO_TEST_CASE(standard_corrected, *boost::unit_test::expected_failures(3)) {
   check_column("standard-corrected");
 }
+
+BOOST_AUTO_TEST_SUITE_END()
+
+// The corrected formulations with dummy walls (about 16 s each in Release), beside the others.
+// Corrected SPH fails the largest speed only (1 of 4).
+BOOST_AUTO_TEST_SUITE(hydrostatic_column_corrected_dummy_walls)
+
+BOOST_AUTO_TEST_CASE(corrected, *boost::unit_test::expected_failures(1)) { check_column("corrected", "dummy"); }
+BOOST_AUTO_TEST_CASE(standard_corrected) { check_column("standard-corrected", "dummy"); }
 
 BOOST_AUTO_TEST_SUITE_END()

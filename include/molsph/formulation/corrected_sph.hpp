@@ -125,13 +125,28 @@ struct CorrectionCounters {
   }
 };
 
+/// The kernel's own gradient as a CorrectedGradient (A = I, S = 1, no Shepard term): what wall
+/// particles inside the sums use (SphModel::moving). Their support is cut off behind the last wall
+/// layer, so a correction there would be one-sided - the defect the walls remove at the fluid.
+template <int Dim>
+CorrectedGradient<Dim> plain_kernel_gradient() {
+  CorrectedGradient<Dim> g;
+  g.scaled_correction.setIdentity();
+  g.shepard_sum = 1.0;
+  g.condition = 1.0;
+  g.safe_weight = 0.0;
+  return g;
+}
+
 /// Fills `out[i]` with the corrected gradient of every particle and returns the counters; the
-/// pass every corrected formulation starts with.
+/// pass every corrected formulation starts with. Particles from `moving` on are fixed wall
+/// particles: they get plain_kernel_gradient() and are not counted.
 template <int Dim, class Kernel, class State>
 CorrectionCounters compute_corrected_gradients(const GradientCorrection<Dim, Kernel>& correction, const State& y,
                                                const NeighbourList& nl, const Eigen::VectorXd& volume,
-                                               std::vector<CorrectedGradient<Dim>>& out) {
-  const long n = y.particles();
+                                               std::vector<CorrectedGradient<Dim>>& out, long moving) {
+  const long n = std::min(y.particles(), moving);
+  for (long i = n; i < y.particles(); ++i) out[static_cast<std::size_t>(i)] = plain_kernel_gradient<Dim>();
   long blended = 0, fallbacks = 0;
   double min_condition = std::numeric_limits<double>::infinity();
 #pragma omp parallel for schedule(static) reduction(+ : blended, fallbacks) reduction(min : min_condition)
@@ -161,12 +176,15 @@ CorrectionCounters compute_corrected_gradients(const GradientCorrection<Dim, Ker
 template <int Dim, class Kernel, class State>
 void correction_amplification(const GradientCorrection<Dim, Kernel>& correction, const State& y,
                               const NeighbourList& nl, const Eigen::VectorXd& mass, Eigen::VectorXd& volume,
-                              std::span<double> amplification) {
+                              std::span<double> amplification, long moving) {
   const long n = y.particles();
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) volume[i] = mass[i] / y.rho[i];
+  // Wall particles (from `moving` on) are not integrated: no step rule applies to them.
+  const long moving_n = std::min(n, moving);
+  for (long i = moving_n; i < n; ++i) amplification[static_cast<std::size_t>(i)] = 1.0;
 #pragma omp parallel for schedule(static)
-  for (long i = 0; i < n; ++i) {
+  for (long i = 0; i < moving_n; ++i) {
     const std::span<const ParticleIndex> list(nl.indices.data() + nl.begin(i),
                                               static_cast<std::size_t>(nl.end(i) - nl.begin(i)));
     const CorrectedGradient<Dim> g = correction.at(y.x.col(i), list, y.x, volume);
@@ -198,6 +216,7 @@ class CorrectedSph final : public Formulation<Dim> {
     const long n = y.particles();
     const auto& m = model_.mass;
     const double mu = mu_;
+    const long moving = model_.moving_particles();
 
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) {
@@ -205,7 +224,7 @@ class CorrectedSph final : public Formulation<Dim> {
       pressure_[i] = model_.eos.pressure(y.rho[i]);
     }
 
-    counters_ = compute_corrected_gradients(correction_, y, nl, volume_, gradient_);
+    counters_ = compute_corrected_gradients(correction_, y, nl, volume_, gradient_, model_.moving_particles());
     if constexpr (Diffusion) diffusion_.prepare(kernel_, y, nl, volume_, gradient_);
 
     // Velocity gradient (33), stress (2), continuity (31) (+ density diffusion when on).
@@ -229,8 +248,14 @@ class CorrectedSph final : public Formulation<Dim> {
       velocity_gradient_[si] = grad_v;
       const double div_v = grad_v.trace();
       const Matrix strain_rate = 0.5 * (grad_v + grad_v.transpose());
-      stress_[si] = 2.0 * mu * strain_rate;
-      stress_[si].diagonal().array() -= pressure_[i] + (2.0 / 3.0) * mu * div_v;
+      // A wall particle inside the sums (i >= moving) carries its pressure only: its velocity
+      // gradient, from the fluid on one side of it and its kernel's plain gradient, is not a
+      // consistent one, and as a viscous stress it pulled the fluid at the tip of the dam-break
+      // front into the floor (dx = 0.1 and 0.05, t = 0.48 s, with alpha = 0.1's viscosity). The
+      // no-slip condition acts through the fluid's own velocity gradients, which see v_w = 0.
+      const double viscous = i < moving ? mu : 0.0;
+      stress_[si] = 2.0 * viscous * strain_rate;
+      stress_[si].diagonal().array() -= pressure_[i] + (2.0 / 3.0) * viscous * div_v;
       dydt.rho[i] = -y.rho[i] * div_v;
       if constexpr (Diffusion) dydt.rho[i] += diffusion_.coefficient() * diffusion;
       dydt.x.col(i) = vi;
@@ -271,7 +296,7 @@ class CorrectedSph final : public Formulation<Dim> {
 
   bool signal_amplification(const ConstStateView<Dim>& y, const NeighbourList& nl,
                             std::span<double> amplification) override {
-    correction_amplification(correction_, y, nl, model_.mass, step_volume_, amplification);
+    correction_amplification(correction_, y, nl, model_.mass, step_volume_, amplification, model_.moving_particles());
     return true;
   }
 

@@ -44,6 +44,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <algorithm>
 
 #include "molsph/core/parameter_set.hpp"
 #include "molsph/correction/fallback_blend.hpp"
@@ -80,7 +81,7 @@ class DensityDiffusionAntuono2010 {
 
   DensityDiffusionAntuono2010(const DensityDiffusionParameters& p, const SphModel<Dim>& model)
       : coefficient_(p.delta * model.h * model.eos.c0()), eta2_(p.eta2_factor * model.h * model.h),
-        gradient_(Dim, model.particles()) {}
+        moving_(model.moving_particles()), gradient_(Dim, model.particles()) {}
 
   /// delta h c0, the factor of D_i.
   [[nodiscard]] double coefficient() const { return coefficient_; }
@@ -91,7 +92,7 @@ class DensityDiffusionAntuono2010 {
   template <class Kernel, class State>
   void prepare(const Kernel& kernel, const State& y, const NeighbourList& nl, const Eigen::VectorXd& volume,
                const std::vector<CorrectedGradient<Dim>>& corrected) {
-    const long n = y.particles();
+    const long n = std::min(y.particles(), moving_);  // walls' gradients are not used (pair())
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) {
       const CorrectedGradient<Dim>& g = corrected[static_cast<std::size_t>(i)];
@@ -109,12 +110,17 @@ class DensityDiffusionAntuono2010 {
 
   /// V_j psi_ij . grad_i W_ij, the pair's part of D_i / (delta h c0); dx = x_i - x_j, r2 = |dx|^2,
   /// grad_w = grad_i W_ij. Symmetric psi_ij times antisymmetric grad_i W_ij: conservative.
+  /// For a wall particle j inside the sums (j >= SphModel::moving) psi_ij takes <grad rho>^L_i for
+  /// both ends: a wall particle's own gradient comes from a support cut off behind the last wall
+  /// layer and would not cancel the hydrostatic density difference (measured on the hydrostatic
+  /// column: a steady inflow of mass at the floor, +1.1 % of the potential energy in 2 s); the
+  /// wall's extrapolated density continues the fluid's hydrostatic field, whose gradient is i's.
   template <class State>
   [[nodiscard]] double pair(const State& y, long i, long j, const Vector& dx, double r2, const Vector& grad_w,
                             double volume_j) const {
     // x_j - x_i = -dx.
-    const Vector psi =
-        (-2.0 * (y.rho[j] - y.rho[i]) / (r2 + eta2_)) * dx - (gradient_.col(i) + gradient_.col(j));
+    const auto gradient_j = gradient_.col(j < moving_ ? j : i);
+    const Vector psi = (-2.0 * (y.rho[j] - y.rho[i]) / (r2 + eta2_)) * dx - (gradient_.col(i) + gradient_j);
     return volume_j * psi.dot(grad_w);
   }
 
@@ -123,6 +129,7 @@ class DensityDiffusionAntuono2010 {
 
  private:
   double coefficient_, eta2_;
+  long moving_;  // particles from here on are fixed wall particles (SphModel::moving)
   Eigen::Matrix<double, Dim, Eigen::Dynamic> gradient_;
 };
 
@@ -147,8 +154,9 @@ class DensityDiffusionWithCorrection {
     const long n = y.particles();
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) volume_[i] = model.mass[i] / y.rho[i];
+    const long moving = std::min(n, model.moving_particles());  // the walls' gradients are not used
 #pragma omp parallel for schedule(static)
-    for (long i = 0; i < n; ++i) {
+    for (long i = 0; i < moving; ++i) {
       const std::span<const ParticleIndex> list(nl.indices.data() + nl.begin(i),
                                                 static_cast<std::size_t>(nl.end(i) - nl.begin(i)));
       gradient_[static_cast<std::size_t>(i)] = correction_.at(y.x.col(i), list, y.x, volume_);

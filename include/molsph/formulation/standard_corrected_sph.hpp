@@ -120,7 +120,7 @@ class StandardCorrectedSph final : public Formulation<Dim> {
       viscosity_.particle(i, rho, model_.eos);
     }
 
-    counters_ = compute_corrected_gradients(correction_, y, nl, volume_, gradient_);
+    counters_ = compute_corrected_gradients(correction_, y, nl, volume_, gradient_, model_.moving_particles());
     if constexpr (Diffusion) diffusion_.prepare(kernel_, y, nl, volume_, gradient_);
 
 #pragma omp parallel for schedule(static)
@@ -167,7 +167,7 @@ class StandardCorrectedSph final : public Formulation<Dim> {
 
   bool signal_amplification(const ConstStateView<Dim>& y, const NeighbourList& nl,
                             std::span<double> amplification) override {
-    correction_amplification(correction_, y, nl, model_.mass, step_volume_, amplification);
+    correction_amplification(correction_, y, nl, model_.mass, step_volume_, amplification, model_.moving_particles());
     return true;
   }
 

@@ -69,7 +69,7 @@ class StandardSph final : public Formulation<Dim> {
  public:
   StandardSph(const SphModel<Dim>& model, const StandardSphParameters& p)
       : model_(model), kernel_(model.h), pr_(model.particles()), viscosity_(p.viscosity, model.h, model.particles(), model.eos),
-        transport_(p.xsph, model.particles()), diffusion_(p.diffusion, p.correction, model) {}
+        transport_(p.xsph, model.particles(), model.moving_particles()), diffusion_(p.diffusion, p.correction, model) {}
 
   [[nodiscard]] const char* name() const override { return "standard"; }
 

@@ -28,8 +28,12 @@ struct SphModel {
   // The region the scene's walls hold the fluid in (null: no walls, nothing checked). Checked
   // after every accepted step; a particle outside ends the run as unstable.
   std::shared_ptr<const Containment<Dim>> containment;
+  // Particles [0, moving) move; the rest are fixed wall particles inside the sums (the extended
+  // model of system/wall_particles_in_sums.hpp). -1: every particle moves.
+  long moving = -1;
 
   [[nodiscard]] long particles() const { return mass.size(); }
+  [[nodiscard]] long moving_particles() const { return moving < 0 ? particles() : moving; }
 };
 
 }  // namespace molsph

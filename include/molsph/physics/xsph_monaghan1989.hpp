@@ -16,6 +16,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 
 #include "molsph/core/parameter_set.hpp"
@@ -42,12 +43,16 @@ class XsphMonaghan1989 {
   static constexpr bool enabled = true;
   using Velocities = Eigen::Matrix<double, Dim, Eigen::Dynamic>;
 
-  XsphMonaghan1989(const XsphParameters& p, long particles) : eps_(p.epsilon), u_(Dim, particles) {}
+  /// Particles from `moving` on are fixed wall particles (SphModel::moving): they keep u = v = 0,
+  /// the walls' velocity, in the continuity sums.
+  XsphMonaghan1989(const XsphParameters& p, long particles, long moving)
+      : eps_(p.epsilon), moving_(moving), u_(Dim, particles) {}
 
   /// v* of eq. (28) for every particle; must run before the pair loop.
   template <class Kernel, class State>
   void prepare(const Kernel& kernel, const Eigen::VectorXd& m, const State& y, const NeighbourList& nl) {
-    const long n = y.particles();
+    const long n = std::min(y.particles(), moving_);
+    u_.rightCols(y.particles() - n) = y.v.rightCols(y.particles() - n);
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) {
       Eigen::Matrix<double, Dim, 1> sum = Eigen::Matrix<double, Dim, 1>::Zero();
@@ -69,6 +74,7 @@ class XsphMonaghan1989 {
 
  private:
   double eps_;
+  long moving_;
   Velocities u_;
 };
 
@@ -78,7 +84,7 @@ struct NoXsph {
   static constexpr bool enabled = false;
   using Velocities = Eigen::Matrix<double, Dim, Eigen::Dynamic>;
 
-  NoXsph(const XsphParameters& /*p*/, long /*particles*/) {}
+  NoXsph(const XsphParameters& /*p*/, long /*particles*/, long /*moving*/) {}
   template <class State>
   [[nodiscard]] Eigen::Ref<const Velocities> velocity(const State& y) const {
     return y.v;

@@ -16,6 +16,7 @@
 
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,17 @@ struct DamBreakGeometry {
 /// the barrier and the force from this layout, and throws particles at the walls.
 Vectors2 boundary_particles(const DamBreakGeometry& g);
 
+/// The dummy wall particles of Adami et al. (2012) for `walls = dummy` (wall/adami_dummy_wall.hpp):
+/// a square lattice of spacing dx in `layers` layers behind every surface - the back wall, the
+/// floor, the slope (its lattice turned with it) and the far wall - at depths (k + 1/2) dx,
+/// k = 0 .. layers-1, up to the tops of the walls, so the first layer lies where the
+/// Lennard-Jones boundary particles of the default r0 = dx do. Each lattice point belongs to the
+/// surface nearest to it (the first in that order on a tie): the corner blocks are filled once,
+/// and where the slope meets the floor and the far wall the lattices meet without overlapping.
+/// Points farther than layers * dx from the fluid's region are left out (beyond any support).
+/// `normals`, if given, receives each point's surface normal, pointing into the fluid.
+Vectors2 dummy_wall_particles(const DamBreakGeometry& g, int layers, Vectors2* normals = nullptr);
+
 /// Where a fluid particle is, judged by its centre against the boundary-particle lines.
 enum class TankPlace { inside, penetrated, escaped };
 /// escaped: above the tops of the walls (y > tank_height), where nothing holds it in;
@@ -100,7 +112,8 @@ class TankContainment final : public Containment<2> {
 class DamBreakDiagnostics final : public SceneDiagnostics<2> {
  public:
   DamBreakDiagnostics(const DamBreakGeometry& geometry, double gravity,
-                      std::shared_ptr<const SphModel<2>> model, Vectors2 boundary, LennardJonesLaw law);
+                      std::shared_ptr<const SphModel<2>> model, Vectors2 boundary,
+                      std::optional<LennardJonesLaw> law, int dummy_layers = 0);
 
   /// Kinetic + potential energy, and internal + wall energy: together what series.csv's energy
   /// columns add up to.
@@ -119,10 +132,15 @@ class DamBreakDiagnostics final : public SceneDiagnostics<2> {
   void restore_running_state(const std::vector<double>& state) override;
 
  private:
+  [[nodiscard]] double wall_energy(const ConstStateView<2>& y) const;
+
   DamBreakGeometry g_;
   double gravity_;
   std::shared_ptr<const SphModel<2>> model_;
-  LennardJonesWall<2> wall_;  // its own copy of the wall, for the wall energy only
+  // Its own copy of the Lennard-Jones wall, for the wall energy only; none for dummy walls,
+  // which store no energy (wall/adami_dummy_wall.hpp).
+  std::optional<LennardJonesWall<2>> wall_;
+  int dummy_layers_ = 0;
   long boundary_count_;
   std::vector<double> last_;
   double max_penetrated_ = 0.0, max_escaped_ = 0.0, max_runup_ = 0.0, t_far_wall_ = -1.0;
@@ -151,6 +169,10 @@ class DamBreakScene : public SceneOf<2> {
   /// of these scenes: shared with the hydrostatic column, whose build is this one's.
   static void declare_water_and_wall_parameters(ParameterSet& p);
   static void set_viscosity_defaults(ParameterSet& p);
+  /// The reach r0 the tank's containment lines are placed with: lj_r0 (0: dx) for Lennard-Jones
+  /// walls, dx for dummy walls. Refuses (InputError) lj_D or lj_r0 other than 0 (auto) for dummy
+  /// walls and wall_slip = free for Lennard-Jones walls.
+  static double wall_reach(const ParameterSet& p, double dx);
 
  private:
   bool slope_;

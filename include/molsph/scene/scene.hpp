@@ -18,6 +18,7 @@
 #include "molsph/core/parameter_set.hpp"
 #include "molsph/physics/body_force.hpp"
 #include "molsph/physics/sph_model.hpp"
+#include "molsph/wall/adami_dummy_wall.hpp"
 
 namespace molsph {
 
@@ -74,6 +75,9 @@ struct SceneSetup {
   Points<Dim> v, x;              // initial velocity and position of the fluid particles
   Eigen::VectorXd rho;           // initial density
   Points<Dim> boundary;          // fixed boundary particles (not integrated), may be empty
+  // Wall particles inside the formulation's sums (walls = dummy), or null: then `boundary`
+  // holds their positions and no body force stands for the walls.
+  std::shared_ptr<const DummyWallParticles<Dim>> dummy_walls;
   std::vector<std::unique_ptr<BodyForce<Dim>>> forces;
   std::unique_ptr<SceneDiagnostics<Dim>> diagnostics;
   std::string layout_note;       // e.g. "1308 particles on 20 rings"

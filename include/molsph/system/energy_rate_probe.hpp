@@ -28,9 +28,12 @@ template <int Dim>
 class EnergyRateProbe {
  public:
   /// `formulation` must be made from the same choices and parameters as the system's.
+  /// With wall particles in the system's sums, `formulation` is made for their extended model
+  /// and the probe evaluates it on a copy of the system's walls.
   EnergyRateProbe(std::unique_ptr<Formulation<Dim>> formulation, std::unique_ptr<NeighbourSearch<Dim>> search,
-                  double support_radius)
-      : formulation_(std::move(formulation)), neighbours_(std::move(search), support_radius, 0.0) {}
+                  double support_radius, const WallParticlesInSums<Dim>* walls = nullptr)
+      : formulation_(std::move(formulation)), neighbours_(std::move(search), support_radius, 0.0),
+        walls_(walls ? std::make_unique<WallParticlesInSums<Dim>>(*walls) : nullptr) {}
 
   /// dE/dt, W (per metre of depth in 2-D), of `system` at (t, y): its right-hand side split
   /// into the formulation's part and the body forces' accelerations.
@@ -39,7 +42,15 @@ class EnergyRateProbe {
     const ConstStateView<Dim> y(layout, y_data);
     interaction_.resize(static_cast<std::size_t>(layout.size()));
     StateView<Dim> f(layout, interaction_.data());
-    formulation_->evaluate(y, neighbours_.update(y.x), f);
+    if (walls_) {
+      walls_->load_fluid(y);
+      const NeighbourList& nl = walls_->prepare(neighbours_.update(walls_->state().x), -1);
+      StateView<Dim> extended = walls_->derivative();
+      formulation_->evaluate(walls_->state(), nl, extended);
+      walls_->copy_fluid_derivative(f);
+    } else {
+      formulation_->evaluate(y, neighbours_.update(y.x), f);
+    }
     body_.setZero(Dim, y.particles());
     for (const auto& force : system.body_forces()) force->add(t, y, body_);
     return energy_rate<Dim>(system.model(), y, ConstStateView<Dim>(f), body_);
@@ -48,6 +59,7 @@ class EnergyRateProbe {
  private:
   std::unique_ptr<Formulation<Dim>> formulation_;
   VerletList<Dim> neighbours_;
+  std::unique_ptr<WallParticlesInSums<Dim>> walls_;
   std::vector<double> interaction_;
   Eigen::Matrix<double, Dim, Eigen::Dynamic> body_;
 };

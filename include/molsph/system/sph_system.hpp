@@ -1,6 +1,8 @@
 // An SPH particle system as an ODE system: the method-of-lines right-hand side handed to every
 // integrator. It composes what the scene asked for, once, at set-up:
-//   neighbour lists (a Verlet list over a search) -> formulation pair loops -> body forces.
+//   neighbour lists (a Verlet list over a search) -> formulation pair loops -> body forces,
+// with, for a scene whose walls are particles inside the sums (dummy walls), the formulation
+// evaluated on fluid and wall particles together (system/wall_particles_in_sums.hpp).
 // rhs() is a pure function of y: the Verlet list only decides whether to re-search, and a reused
 // list gives the same bits as a fresh one (see verlet_list.hpp).
 #pragma once
@@ -22,16 +24,20 @@
 #include "molsph/neighbour/verlet_list.hpp"
 #include "molsph/physics/body_force.hpp"
 #include "molsph/physics/sph_model.hpp"
+#include "molsph/system/wall_particles_in_sums.hpp"
 
 namespace molsph {
 
 template <int Dim>
 class SphSystem final : public OdeSystem {
  public:
+  /// `formulation` is made for `model`, or - with `walls` - for walls->model(), the fluid and
+  /// the wall particles together.
   SphSystem(std::shared_ptr<const SphModel<Dim>> model, std::unique_ptr<Formulation<Dim>> formulation,
-            std::unique_ptr<NeighbourSearch<Dim>> search, double support_radius, double skin)
+            std::unique_ptr<NeighbourSearch<Dim>> search, double support_radius, double skin,
+            std::unique_ptr<WallParticlesInSums<Dim>> walls = nullptr)
       : model_(std::move(model)), layout_{model_->particles()}, formulation_(std::move(formulation)),
-        neighbours_(std::move(search), support_radius, skin) {}
+        neighbours_(std::move(search), support_radius, skin), walls_(std::move(walls)) {}
 
   void add_body_force(std::unique_ptr<BodyForce<Dim>> force) { forces_.push_back(std::move(force)); }
 
@@ -43,14 +49,24 @@ class SphSystem final : public OdeSystem {
   [[nodiscard]] const VerletList<Dim>& neighbour_lists() const { return neighbours_; }
   void restore_neighbour_builds(long count) { neighbours_.restore_builds(count); }
   [[nodiscard]] const std::vector<std::unique_ptr<BodyForce<Dim>>>& body_forces() const { return forces_; }
+  /// The wall particles inside the sums, or null (walls that act as body forces, or none).
+  [[nodiscard]] const WallParticlesInSums<Dim>* walls_in_sums() const { return walls_.get(); }
 
   void rhs(double t, const double* y_data, double* ydot_data) override {
     ++rhs_evaluations_;
     const ConstStateView<Dim> y(layout_, y_data);
     StateView<Dim> dydt(layout_, ydot_data);
     require_finite(y);
-    const NeighbourList& nl = neighbours_.update(y.x);
-    formulation_->evaluate(y, nl, dydt);
+    if (walls_) {
+      walls_->load_fluid(y);
+      const NeighbourList& nl = walls_->prepare(neighbours_.update(walls_->state().x), neighbours_.builds());
+      StateView<Dim> extended = walls_->derivative();
+      formulation_->evaluate(walls_->state(), nl, extended);
+      walls_->copy_fluid_derivative(dydt);
+    } else {
+      const NeighbourList& nl = neighbours_.update(y.x);
+      formulation_->evaluate(y, nl, dydt);
+    }
     for (auto& f : forces_) f->add(t, y, dydt.v);
   }
 
@@ -66,10 +82,21 @@ class SphSystem final : public OdeSystem {
     const ConstStateView<Dim> y(layout_, y_data);
     const ConstStateView<Dim> dydt(layout_, ydot_data);
     const double h = model_->h;
-    if (amplification_.size() != static_cast<std::size_t>(y.particles()))
-      amplification_.assign(static_cast<std::size_t>(y.particles()), 1.0);
-    if (formulation_->signal_amplification(y, neighbours_.update(y.x), amplification_))
-      return amplified_stable_dt(y, dydt, cfl);
+    if (walls_) {
+      // The amplification of the operators with the walls in the sums; the fluid's rows are
+      // the first ones.
+      walls_->load_fluid(y);
+      const NeighbourList& nl = walls_->prepare(neighbours_.update(walls_->state().x), neighbours_.builds());
+      const auto n = static_cast<std::size_t>(walls_->state().particles());
+      if (amplification_.size() != n) amplification_.assign(n, 1.0);
+      if (formulation_->signal_amplification(walls_->state(), nl, amplification_))
+        return amplified_stable_dt(y, dydt, cfl);
+    } else {
+      if (amplification_.size() != static_cast<std::size_t>(y.particles()))
+        amplification_.assign(static_cast<std::size_t>(y.particles()), 1.0);
+      if (formulation_->signal_amplification(y, neighbours_.update(y.x), amplification_))
+        return amplified_stable_dt(y, dydt, cfl);
+    }
     // Per-block minima combined in block order. std::min(dt, x) keeps dt unless x < dt, so a
     // NaN candidate is skipped and, among equal candidates (+0 and -0), the first one stays:
     // the block-wise result is the serial loop's, bit for bit, at any thread count.
@@ -156,6 +183,9 @@ class SphSystem final : public OdeSystem {
   mutable VerletList<Dim> neighbours_;
   mutable std::vector<double> amplification_;  // A_i of stable_dt, scratch
   std::vector<std::unique_ptr<BodyForce<Dim>>> forces_;
+  // Scratch rebuilt from y at every use (so stable_dt, const, may use it too); null without
+  // wall particles in the sums.
+  std::unique_ptr<WallParticlesInSums<Dim>> walls_;
 };
 
 }  // namespace molsph
