@@ -254,13 +254,13 @@ def main():
     write_csv(out / "stability.csv", stability)
 
     if use_perf and (out / "perf.data").exists():
-        r = runs[("standard", 0.02, "")]
+        r = runs[("standard", 0.02, " ".join(walls))]
         s = r["summary"]
         shares = perf_shares(out / "perf.data")
         write_csv(out / "performance.csv", [{
             "scene": "dam-break", "formulation": "standard", "integrator": s.get("integrator", ""), "dx": 0.02,
             "particles": s.get("particles", ""), "boundary_particles": s.get("boundary_particles", ""),
-            "T_end": 8, "steps": s.get("steps", ""), "rhs_evaluations": s.get("rhs_evaluations", ""),
+            "T_end": round(float(s.get("t_end", 0.0)) * SQRT_2G_OVER_L, 6), "steps": s.get("steps", ""), "rhs_evaluations": s.get("rhs_evaluations", ""),
             "neighbour_builds": s.get("neighbour_builds", ""), "wall_seconds": s.get("wall_seconds", ""),
             "integration_seconds": s.get("integration_seconds", ""), "cpu_seconds": round(r["cpu_seconds"], 2),
             "load_average_1min_at_end": round(os.getloadavg()[0], 2), "threads": s.get("threads", ""),
