@@ -8,6 +8,7 @@ coloured by speed, boundary particles in black; one row per formulation.
 
 usage: /usr/bin/python3 plot.py [--out DIR] [--paper]
   --paper  also copies figure2.png and runup.png to paper/figures/ as dam_break_slope_*.png
+           (dam_break_slope_*_dummy_walls.png when sweep.py ran with --walls dummy: OUT/walls)
            (full-mode data only)
 """
 import argparse
@@ -138,8 +139,10 @@ def main():
             return 1
         dest = HERE.parents[1] / "paper" / "figures"
         dest.mkdir(parents=True, exist_ok=True)
-        shutil.copy(out / "figure2.png", dest / "dam_break_slope_figure2.png")
-        shutil.copy(out / "runup.png", dest / "dam_break_slope_runup.png")
+        walls = (out / "walls").read_text().strip() if (out / "walls").exists() else "lennard-jones"
+        suffix = "" if walls == "lennard-jones" else f"_{walls}_walls"
+        shutil.copy(out / "figure2.png", dest / f"dam_break_slope_figure2{suffix}.png")
+        shutil.copy(out / "runup.png", dest / f"dam_break_slope_runup{suffix}.png")
     return 0
 
 

@@ -11,8 +11,10 @@
 The runs go through experiments/lib/molsphexp.py (binary: $MOLSPH, default
 build/release/molsph), as in the other sweeps.
 
-usage: /usr/bin/python3 sweep.py [--quick] [--out DIR] [--reuse]
+usage: /usr/bin/python3 sweep.py [--quick] [--out DIR] [--reuse] [--walls lennard-jones|dummy]
   --quick  dx = 0.05 and T = 6, for CI
+  --walls  the wall model of every run (default lennard-jones, the paper's); recorded in OUT/walls,
+           from which plot.py --paper names its copies (dam_break_slope_*_dummy_walls.png)
 """
 import argparse
 import csv
@@ -36,15 +38,19 @@ def main():
     ap.add_argument("--out", default=str(HERE / "out"))
     ap.add_argument("--reuse", action="store_true",
                     help="keep finished runs with the same command line and binary commit")
+    ap.add_argument("--walls", choices=["lennard-jones", "dummy"], default="lennard-jones",
+                    help="wall model of every run (--set walls=...)")
     args = ap.parse_args()
     out = Path(args.out)
     (out / "runs").mkdir(parents=True, exist_ok=True)
     forms = mx.registry()["formulations"]
     crashes = mx.Crashes(out / "crashes.txt")
     (out / "mode").write_text("quick\n" if args.quick else "full\n")
+    (out / "walls").write_text(args.walls + "\n")
 
     def one(f, folder, label, extra):
-        extra = ["--formulation", f, "--output-every", f"{0.1 / SQRT_2G_OVER_L:.17g}", *extra]
+        walls = ["--set", f"walls={args.walls}"] if args.walls != "lennard-jones" else []
+        extra = ["--formulation", f, "--output-every", f"{0.1 / SQRT_2G_OVER_L:.17g}", *walls, *extra]
         if args.quick:
             extra += ["--set", "dx=0.05", "--t-end", f"{6.0 / SQRT_2G_OVER_L:.17g}"]
         # ParaView output on: plot.py draws the figure from the .vtp files.
