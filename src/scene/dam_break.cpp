@@ -164,7 +164,7 @@ Vectors2 dummy_wall_particles(const DamBreakGeometry& g, int layers, Vectors2* n
   }
   surfaces.push_back({{L, far_base}, {L, top}, {0.0, 1.0}, {1.0, 0.0}});  // far wall
   const auto in_solid = [&](const Eigen::Vector2d& p) {
-    return p.x() < 0.0 || p.x() > L || p.y() < g.slope_height(p.x()) || (p.y() < 0.0);
+    return p.x() < 0.0 || p.x() > L || p.y() < g.slope_height(p.x());  // slope_height is 0 upstream
   };
   std::vector<Eigen::Vector2d> pts, into_fluid;
   const double tie = 1e-9 * dx;

@@ -15,32 +15,16 @@
 
 #include "molsph/scene/scene.hpp"
 #include "molsph/system/make_system.hpp"
+#include "../support/composed_system.hpp"
 
 namespace bdata = boost::unit_test::data;
 using namespace molsph;
 
 namespace {
 
-struct Built {
-  SceneSetup<2> setup;
-  std::unique_ptr<SphSystem<2>> system;
-  std::vector<double> y, ydot;
-};
-
 // The flat dam break at dx = 0.1 (200 fluid particles) at t = 0, with its right-hand side.
-std::unique_ptr<Built> dam_break(const std::string& formulation) {
-  const Scene& scene = find_scene("dam-break");
-  const ParameterSet p = scene_parameters(scene, formulation, {"dx=0.1"});
-  auto b = std::make_unique<Built>();
-  b->setup = as_scene_of<2>(scene).build(p);
-  SystemChoices choices;
-  choices.formulation = formulation;
-  b->system = make_system<2>(b->setup, choices, p);
-  b->y.assign(static_cast<std::size_t>(b->system->size()), 0.0);
-  b->ydot.assign(b->y.size(), 0.0);
-  load_initial_state<2>(b->setup, b->system->layout(), b->y.data());
-  b->system->rhs(0.0, b->y.data(), b->ydot.data());
-  return b;
+std::unique_ptr<molsph_test::ComposedSystem> dam_break(const std::string& formulation) {
+  return molsph_test::compose_at_start("dam-break", formulation, {"dx=0.1"});
 }
 
 }  // namespace

@@ -22,6 +22,7 @@
 #include "molsph/scene/dam_break.hpp"
 #include "molsph/scene/scene.hpp"
 #include "molsph/system/make_system.hpp"
+#include "../support/composed_system.hpp"
 
 namespace bdata = boost::unit_test::data;
 using namespace molsph;
@@ -31,26 +32,9 @@ namespace {
 constexpr double kG = 9.81, kH = 2.0, kRho0 = 1000.0;
 const std::vector<std::string> kFormulations = {"standard", "corrected", "standard-corrected"};
 
-struct Built {
-  SceneSetup<2> setup;
-  std::unique_ptr<SphSystem<2>> system;
-  std::vector<double> y, ydot;
-};
-
-std::unique_ptr<Built> build(const std::string& scene_name, const std::string& formulation,
-                             const std::vector<std::string>& assignments) {
-  const Scene& scene = find_scene(scene_name);
-  const ParameterSet p = scene_parameters(scene, formulation, assignments);
-  auto b = std::make_unique<Built>();
-  b->setup = as_scene_of<2>(scene).build(p);
-  SystemChoices choices;
-  choices.formulation = formulation;
-  b->system = make_system<2>(b->setup, choices, p);
-  b->y.assign(static_cast<std::size_t>(b->system->size()), 0.0);
-  b->ydot.assign(b->y.size(), 0.0);
-  load_initial_state<2>(b->setup, b->system->layout(), b->y.data());
-  b->system->rhs(0.0, b->y.data(), b->ydot.data());
-  return b;
+std::unique_ptr<molsph_test::ComposedSystem> build(const std::string& scene_name, const std::string& formulation,
+                                                   const std::vector<std::string>& assignments) {
+  return molsph_test::compose_at_start(scene_name, formulation, assignments);
 }
 
 DamBreakGeometry tank(double dx, bool slope) {

@@ -33,7 +33,7 @@ class EnergyRateProbe {
   EnergyRateProbe(std::unique_ptr<Formulation<Dim>> formulation, std::unique_ptr<NeighbourSearch<Dim>> search,
                   double support_radius, const WallParticlesInSums<Dim>* walls = nullptr)
       : formulation_(std::move(formulation)), neighbours_(std::move(search), support_radius, 0.0),
-        walls_(walls ? std::make_unique<WallParticlesInSums<Dim>>(*walls) : nullptr) {}
+        walls_(walls ? std::make_unique<WallParticlesInSums<Dim>>(walls->copy_for_another_list()) : nullptr) {}
 
   /// dE/dt, W (per metre of depth in 2-D), of `system` at (t, y): its right-hand side split
   /// into the formulation's part and the body forces' accelerations.
@@ -43,8 +43,7 @@ class EnergyRateProbe {
     interaction_.resize(static_cast<std::size_t>(layout.size()));
     StateView<Dim> f(layout, interaction_.data());
     if (walls_) {
-      walls_->load_fluid(y);
-      const NeighbourList& nl = walls_->prepare(neighbours_.update(walls_->state().x), -1);
+      const NeighbourList& nl = walls_->load(y, neighbours_);
       StateView<Dim> extended = walls_->derivative();
       formulation_->evaluate(walls_->state(), nl, extended);
       walls_->copy_fluid_derivative(f);

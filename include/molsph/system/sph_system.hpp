@@ -58,8 +58,7 @@ class SphSystem final : public OdeSystem {
     StateView<Dim> dydt(layout_, ydot_data);
     require_finite(y);
     if (walls_) {
-      walls_->load_fluid(y);
-      const NeighbourList& nl = walls_->prepare(neighbours_.update(walls_->state().x), neighbours_.builds());
+      const NeighbourList& nl = walls_->load(y, neighbours_);
       StateView<Dim> extended = walls_->derivative();
       formulation_->evaluate(walls_->state(), nl, extended);
       walls_->copy_fluid_derivative(dydt);
@@ -85,8 +84,7 @@ class SphSystem final : public OdeSystem {
     if (walls_) {
       // The amplification of the operators with the walls in the sums; the fluid's rows are
       // the first ones.
-      walls_->load_fluid(y);
-      const NeighbourList& nl = walls_->prepare(neighbours_.update(walls_->state().x), neighbours_.builds());
+      const NeighbourList& nl = walls_->load(y, neighbours_);
       const auto n = static_cast<std::size_t>(walls_->state().particles());
       if (amplification_.size() != n) amplification_.assign(n, 1.0);
       if (formulation_->signal_amplification(walls_->state(), nl, amplification_))

@@ -27,6 +27,7 @@
 
 #include "molsph/core/state_layout.hpp"
 #include "molsph/neighbour/neighbour_list.hpp"
+#include "molsph/neighbour/verlet_list.hpp"
 #include "molsph/physics/sph_model.hpp"
 #include "molsph/wall/adami_dummy_wall.hpp"
 
@@ -71,12 +72,29 @@ class WallParticlesInSums {
   }
   /// The positions of fluid and walls, for the neighbour search.
   [[nodiscard]] ConstStateView<Dim> state() const { return ConstStateView<Dim>(layout_, state_.data()); }
+  /// Steps 1-3 in one: the fluid state y into the extended state, `list` (over fluid and walls)
+  /// brought up to date for it, the walls filled; returns the list for the formulation. The
+  /// system and the energy-rate probe prepare every evaluation through here (the probe's list,
+  /// without skin, is rebuilt - and so filtered - every time).
+  const NeighbourList& load(const ConstStateView<Dim>& y, VerletList<Dim>& list) {
+    load_fluid(y);
+    const NeighbourList& full = list.update(state().x);
+    return prepare(full, list.builds());
+  }
+
+  /// A copy of these walls for another neighbour list (the energy-rate probe's): the filtered
+  /// list is not carried over, since the other list's build numbers are its own.
+  [[nodiscard]] WallParticlesInSums copy_for_another_list() const {
+    WallParticlesInSums c(*this);
+    c.filtered_build_ = -1;
+    return c;
+  }
+
   /// Step 3: the walls' density from the fluid's, with `neighbours` valid for state().x (ascending
   /// rows), and that list without its wall-wall pairs, for the formulation. `build` numbers the
-  /// list's builds (VerletList::builds()): the pairs are filtered again only when it changes; a
-  /// negative `build` filters every time.
+  /// list's builds (VerletList::builds()): the pairs are filtered again only when it changes.
   const NeighbourList& prepare(const NeighbourList& neighbours, long build) {
-    if (build < 0 || build != filtered_build_) {
+    if (build != filtered_build_) {
       filter(neighbours);
       filtered_build_ = build;
     }
