@@ -8,6 +8,15 @@ target_link_libraries(molsph_tests PRIVATE molsph_core molsph_warnings Boost::un
 target_compile_definitions(molsph_tests PRIVATE BOOST_TEST_DYN_LINK
   MOLSPH_BINARY="$<TARGET_FILE:molsph>" MOLSPH_PYTHON="${MOLSPH_PYTHON}")
 add_dependencies(molsph_tests molsph)
+# The test runner's own code (the checks, not the library it tests) at another optimisation level:
+# the sanitizers preset sets -O1. Its translation units were two thirds of that preset's compile
+# time (about 500 of 890 s on two cores); one measured (scene/dam_break_runs_test.cpp, without the
+# precompiled header): 20.5 s of CPU at -O2, 13.2 s at -O1. The physics the tests run is in
+# molsph_core, which keeps the preset's -O2. Given after the configuration's flags, it wins.
+set(MOLSPH_TEST_RUNNER_OPTIMISATION "" CACHE STRING "Optimisation flag for the test runner's own sources (e.g. -O1)")
+if(MOLSPH_TEST_RUNNER_OPTIMISATION)
+  target_compile_options(molsph_tests PRIVATE ${MOLSPH_TEST_RUNNER_OPTIMISATION})
+endif()
 if(MOLSPH_PCH)
   # Boost.Test's headers are the heaviest parse of every test file (top-level CMakeLists.txt).
   target_precompile_headers(molsph_tests PRIVATE ${MOLSPH_PRECOMPILED_HEADERS}
@@ -62,13 +71,15 @@ endforeach()
 #     the probe specs by the hostile suites, the tank by dam_break.
 #   hydrostatic_column_corrected_dummy_walls: the dummy walls with both corrected formulations by
 #     dummy_wall (set-up and first right-hand side) and dam_break_dummy_walls (short runs).
+#   dam_break_wall_viscosity: the fluid-wall viscosity by wall_artificial_viscosity (the term) and
+#     dam_break_dummy_walls (the corrected formulations run it at their default wall_alpha).
 #   corrected_drop_runs_standard (86 s): the drop through the binary with each integrator; the
 #     integrators' code by integrator_order (every table, in process), the driver by resume,
 #     command_line and the hostile suites.
 set_tests_properties(corrected_drop_runs_corrected corrected_drop_runs_standard_corrected
   density_diffusion_dam_break_standard_corrected density_diffusion_dam_break_corrected density_diffusion_drop
   hydrostatic_column_corrected density_diffusion_column runaway_guard_stable_runs hydrostatic_column
-  hydrostatic_column_corrected_dummy_walls
+  hydrostatic_column_corrected_dummy_walls dam_break_wall_viscosity
   corrected_drop_runs_standard PROPERTIES LABELS sanitizer_repeat)
 
 # Byte-for-byte references written by the release preset's build (golden/golden_outputs_test.cpp):

@@ -3,6 +3,9 @@
 #include <type_traits>
 #include <utility>
 
+#include <fmt/format.h>
+
+#include "molsph/core/error.hpp"
 #include "molsph/formulation/registry.hpp"
 #include "molsph/kernel/registry.hpp"
 #include "molsph/neighbour/registry.hpp"
@@ -37,7 +40,18 @@ std::unique_ptr<SphSystem<Dim>> make_system(SceneSetup<Dim>& setup, const System
       using K = std::remove_pointer_t<decltype(k)>;
       return std::make_shared<AdamiWallPressure<Dim, K>>(m.h, m.eos, setup.dummy_walls);
     });
-    walls = std::make_unique<WallParticlesInSums<Dim>>(m, *setup.dummy_walls, std::move(rule));
+    std::shared_ptr<const FluidWallPairTerm<Dim>> pair_term;
+    if (const double alpha = parameters.real("wall_alpha"); alpha > 0.0)
+      pair_term = with_kernel<Dim>(choices.kernel, [&](auto* k) -> std::shared_ptr<const FluidWallPairTerm<Dim>> {
+        using K = std::remove_pointer_t<decltype(k)>;
+        return std::make_shared<WallArtificialViscosity<Dim, K>>(alpha, m.h, m.eos, setup.dummy_walls->n);
+      });
+    walls = std::make_unique<WallParticlesInSums<Dim>>(m, *setup.dummy_walls, std::move(rule), std::move(pair_term));
+  } else if (const double alpha = parameters.real("wall_alpha");
+             alpha != formulation_defaults(choices.formulation).real("wall_alpha")) {
+    // A config.toml lists every key with its value: only a value other than the default is refused.
+    throw InputError(fmt::format("wall_alpha = {} applies to dummy walls (walls = dummy) only; this run has none",
+                                 alpha));
   }
   // With walls in the sums the formulation is made for fluid and walls together.
   const SphModel<Dim>& formulation_model = walls ? *walls->model() : *setup.model;

@@ -32,9 +32,10 @@ BOOST_AUTO_TEST_SUITE(hostile_folders)
 // Row 6: a second run into a folder in use is refused naming the PID; the first run is unharmed.
 BOOST_AUTO_TEST_CASE(a_folder_in_use_is_refused) {
   const fs::path cc = scratch("lock") / "cc";
-  // ~1.5 s uninterrupted: the second run and the resume come while it is well under way.
-  const pid_t first = spawn({"run", "elliptical-drop", "--vtk", "off", "--dt", "1e-6", "--checkpoint-every", "1e-3",
-                             "--quiet", "--output", cc.string()});
+  // ~1.5 s uninterrupted (~12 s under ASan, long_run_t_end): the second run and the resume come
+  // while it is well under way.
+  const pid_t first = spawn({"run", "elliptical-drop", "--vtk", "off", "--dt", "1e-6", "--t-end", long_run_t_end(),
+                             "--checkpoint-every", "1e-3", "--quiet", "--output", cc.string()});
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   while (!fs::exists(cc / "config.toml") && std::chrono::steady_clock::now() < until)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -77,7 +78,8 @@ BOOST_AUTO_TEST_CASE(stale_locks_are_taken_over_and_live_temporaries_kept) {
   fs::remove(d / live_tmp);
   check_folder(d);
   // A run killed by SIGKILL leaves its lock file; the next run takes it over.
-  const pid_t pid = spawn({"run", "elliptical-drop", "--dt", "1e-6", "--quiet", "--vtk", "off", "--output", d.string()});
+  const pid_t pid = spawn({"run", "elliptical-drop", "--dt", "1e-6", "--t-end", long_run_t_end(), "--quiet", "--vtk", "off",
+                           "--output", d.string()});
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   while (!fs::exists(d / "molsph.lock") && std::chrono::steady_clock::now() < until)
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
@@ -95,7 +97,8 @@ BOOST_AUTO_TEST_CASE(simultaneous_runs_into_one_folder) {
   const fs::path d = scratch("simultaneous") / "d";
   std::vector<pid_t> pids;
   for (int k = 0; k < 3; ++k)  // ~1.5 s a run: all three reach the lock long before one ends
-    pids.push_back(spawn({"run", "elliptical-drop", "--dt", "1e-6", "--vtk", "off", "--quiet", "--output", d.string()}));
+    pids.push_back(spawn({"run", "elliptical-drop", "--dt", "1e-6", "--t-end", long_run_t_end(), "--vtk", "off", "--quiet",
+                          "--output", d.string()}));
   int ok = 0, refused = 0;
   for (const pid_t pid : pids) {
     const int status = wait_bounded(pid, 60.0);

@@ -62,6 +62,12 @@ inline double time_scale() {
   return MOLSPH_TEST_ASAN ? 10.0 : 1.0;
 }
 
+/// --t-end of a drop run at --dt 1e-6 that must last a while (a folder held, a signal mid-run):
+/// the scene's 0.008 s in a release build (8000 steps, ~1.5 s), 0.0012 s under AddressSanitizer
+/// (1200 steps, ~12 s: a step there costs ~10 ms against ~0.5 ms, measured 2026-12-17; 8000 steps
+/// took 80 s of CPU a run, most of hostile_folders' 226 s).
+inline std::string long_run_t_end() { return fmt::format("{:g}", 0.008 * std::min(1.0, 1.5 / time_scale())); }
+
 struct Outcome {
   int status = -1;     // the exit status as a shell reports it: 128 + N after signal N
   std::string output;  // stdout and stderr

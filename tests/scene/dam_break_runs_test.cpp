@@ -207,3 +207,63 @@ BOOST_AUTO_TEST_CASE(every_formulation_short_coarse_run) {
 
 BOOST_AUTO_TEST_SUITE_END()
 
+
+// The corrected formulations with dummy walls at dx = 0.04, through the moments where, without the
+// fluid-wall artificial viscosity (wall_alpha = 0), they lost a particle through a wall (measured,
+// paper/dam_break.md: corrected SPH the front's foot through the floor at t = 0.38 s,
+// standard-corrected a particle pressed through the far wall at the impact, t = 0.78 s): at their
+// defaults (wall_alpha = 1) they pass those moments with no particle through a wall or over it
+// and no energy created beyond 2 % of PE(0) (the bound). Corrected SPH also without the
+// term, to show what it removes: the run ends unstable, naming a particle through a wall. The
+// full runs to T = 8 (and the slope to T = 10) are experiment 02's and 03's.
+BOOST_AUTO_TEST_SUITE(dam_break_wall_viscosity)
+
+BOOST_AUTO_TEST_CASE(corrected_formulations_pass_their_former_failures) {
+  struct Case {
+    std::string formulation;
+    double t_end;  // past the failure without the term
+  };
+  for (const Case& c : {Case{"corrected", 0.5}, Case{"standard-corrected", 0.85}}) {
+    RunOptions o;
+    o.scene = "dam-break";
+    o.formulation = c.formulation;
+    o.assignments = {"dx=0.04", "walls=dummy"};
+    o.t_end = c.t_end;
+    o.output_every = 0.05;
+    o.vtk = false;
+    o.quiet = true;
+    o.output = fs::temp_directory_path() / ("molsph_test_wall_viscosity_" + c.formulation);
+    fs::remove_all(o.output);
+    const RunResult r = run_simulation(o);
+    BOOST_TEST_CONTEXT(c.formulation) {
+      BOOST_TEST(r.status == "ok", r.message);
+      std::vector<std::string> h;
+      const auto rows = read_series(o.output / "series.csv", h);
+      const auto col = [&](const char* name) { return static_cast<std::size_t>(column_index(h, name)); };
+      const std::size_t ke = col("kinetic_energy"), pe = col("potential_energy"), ie = col("internal_energy");
+      const double e0 = rows.front()[ke] + rows.front()[pe] + rows.front()[ie];
+      double rise = 0.0;
+      for (const auto& row : rows) {
+        BOOST_TEST(row[col("penetrated")] == 0.0);
+        BOOST_TEST(row[col("escaped")] == 0.0);
+        rise = std::max(rise, row[ke] + row[pe] + row[ie] - e0);
+      }
+      BOOST_TEST_MESSAGE("largest energy rise / PE(0) " << rise / rows.front()[pe]);
+      BOOST_TEST(rise <= 0.02 * rows.front()[pe]);
+    }
+  }
+  RunOptions o;
+  o.scene = "dam-break";
+  o.formulation = "corrected";
+  o.assignments = {"dx=0.04", "walls=dummy", "wall_alpha=0"};
+  o.t_end = 0.5;
+  o.vtk = false;
+  o.quiet = true;
+  o.output = fs::temp_directory_path() / "molsph_test_wall_viscosity_off";
+  fs::remove_all(o.output);
+  const RunResult r = run_simulation(o);
+  BOOST_TEST(r.status == "unstable");
+  BOOST_TEST(r.message.find("passed through a wall") != std::string::npos, r.message);
+}
+
+BOOST_AUTO_TEST_SUITE_END()

@@ -65,6 +65,7 @@
 #include "molsph/formulation/formulation.hpp"
 #include "molsph/kernel/registry.hpp"
 #include "molsph/physics/sph_model.hpp"
+#include "molsph/wall/wall_artificial_viscosity.hpp"
 
 namespace molsph {
 
@@ -87,6 +88,9 @@ struct CorrectedSphParameters {
   // dam break (issue 11; paper/dam_break.md), and on the drop it keeps or improves the error.
   DensityDiffusionParameters diffusion{.on = true};
   FallbackBlendParameters correction;
+  // With dummy walls (read by make_system; wall/wall_artificial_viscosity.hpp): without it the
+  // front's foot sinks through the floor of the dam break (paper/dam_break.md).
+  WallViscosityParameters wall_viscosity{.alpha = 1.0};
 
   /// Declares the keys corrected SPH reads, these values as defaults (no artificial viscosity
   /// and no XSPH, eq. 30-33).
@@ -100,12 +104,13 @@ struct CorrectedSphParameters {
                      "eq. 30: Bonet and Lok's conservative form (variational) or div T at x_i (collocation)");
     diffusion.declare(p);
     correction.declare(p);
+    wall_viscosity.declare(p);
   }
   [[nodiscard]] static CorrectedSphParameters read(const ParameterSet& p) {
     return {p.real("mu"), p.real("alpha"),
             p.choice("momentum_form") == "variational" ? CorrectedMomentum::variational
                                                        : CorrectedMomentum::collocation,
-            DensityDiffusionParameters::read(p), FallbackBlendParameters::read(p)};
+            DensityDiffusionParameters::read(p), FallbackBlendParameters::read(p), WallViscosityParameters::read(p)};
   }
 };
 

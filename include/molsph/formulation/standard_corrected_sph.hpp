@@ -55,6 +55,7 @@
 #include "molsph/kernel/registry.hpp"
 #include "molsph/physics/monaghan_artificial_viscosity.hpp"
 #include "molsph/physics/sph_model.hpp"
+#include "molsph/wall/wall_artificial_viscosity.hpp"
 
 namespace molsph {
 
@@ -69,6 +70,9 @@ struct StandardCorrectedSphParameters {
   // dam break (issue 11; paper/dam_break.md), and on the drop it keeps or improves the error.
   DensityDiffusionParameters diffusion{.on = true};
   FallbackBlendParameters correction;
+  // With dummy walls (read by make_system; wall/wall_artificial_viscosity.hpp), beside alpha on
+  // every pair: without it a particle is pressed through the far wall at the dam break's impact.
+  WallViscosityParameters wall_viscosity{.alpha = 1.0};
 
   /// Declares the keys standard-corrected SPH reads, these values as defaults (no XSPH, eq. 35).
   void declare(ParameterSet& p) const {
@@ -77,6 +81,7 @@ struct StandardCorrectedSphParameters {
                      "kernel gradient of eq. 34: (G_ij - G_ji)/2, G_ij or -G_ji (G_ij: corrected, at x_i, of j's kernel)");
     diffusion.declare(p);
     correction.declare(p);
+    wall_viscosity.declare(p);
   }
   [[nodiscard]] static StandardCorrectedSphParameters read(const ParameterSet& p) {
     const std::string& g = p.choice("pair_gradient");
@@ -84,7 +89,7 @@ struct StandardCorrectedSphParameters {
             g == "antisymmetric" ? CorrectedPairGradient::antisymmetric
             : g == "collocation" ? CorrectedPairGradient::collocation
                                  : CorrectedPairGradient::transpose,
-            DensityDiffusionParameters::read(p), FallbackBlendParameters::read(p)};
+            DensityDiffusionParameters::read(p), FallbackBlendParameters::read(p), WallViscosityParameters::read(p)};
   }
   [[nodiscard]] static const char* pair_gradient_name(CorrectedPairGradient g) {
     return g == CorrectedPairGradient::antisymmetric ? "antisymmetric"

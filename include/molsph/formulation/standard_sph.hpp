@@ -40,6 +40,7 @@
 #include "molsph/physics/monaghan_artificial_viscosity.hpp"
 #include "molsph/physics/sph_model.hpp"
 #include "molsph/physics/xsph_monaghan1989.hpp"
+#include "molsph/wall/wall_artificial_viscosity.hpp"
 
 namespace molsph {
 
@@ -50,15 +51,19 @@ struct StandardSphParameters {
   DensityDiffusionParameters diffusion;
   // Only for the density-diffusion term's own gradient correction; not a run parameter here.
   FallbackBlendParameters correction;
+  // Off: the pair viscosity and XSPH act on the fluid-wall pairs already (read by make_system).
+  WallViscosityParameters wall_viscosity;
 
   /// Declares the keys standard SPH reads, these values as defaults (the order is help's).
   void declare(ParameterSet& p) const {
     viscosity.declare(p);
     xsph.declare(p);
     diffusion.declare(p);
+    wall_viscosity.declare(p);
   }
   [[nodiscard]] static StandardSphParameters read(const ParameterSet& p) {
-    return {MonaghanViscosityParameters::read(p), XsphParameters::read(p), DensityDiffusionParameters::read(p), {}};
+    return {MonaghanViscosityParameters::read(p), XsphParameters::read(p), DensityDiffusionParameters::read(p), {},
+            WallViscosityParameters::read(p)};
   }
 };
 
