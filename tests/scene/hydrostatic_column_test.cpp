@@ -25,10 +25,12 @@
 //                        t = 0.60 s (runaway energy).
 // With the walls inside the sums (walls = dummy, wall/adami_dummy_wall.hpp) the same checks, same
 // tolerances, measured (2026-12-17): standard largest speed 0.0053 sqrt(g H), probe -1.14 % at the
-// end, -1.07 % over the last 0.5 s: passes. standard-corrected 0.0076, +1.02 %, -0.14 %: passes.
-// corrected 0.038 sqrt(g H) (a mode at the side walls and the floor's centre grows from t = 0.3 s;
-// energy rate negative, so a rearrangement, not an energy source), +0.39 %, +0.06 %: fails the
-// largest speed only (expected_failures(1)).
+// end, -1.07 % over the last 0.5 s: passes. With the corrected formulations' wall viscosity
+// (wall_alpha = 1, wall/wall_artificial_viscosity.hpp): standard-corrected 0.0076, +0.54 %, -0.10 %
+// (before it: 0.0076, +1.02 %, -0.14 %): passes. corrected 0.026 sqrt(g H) (before: 0.038; a mode at
+// the side walls and the floor's centre grows from t = 0.3 s; energy rate negative, so a
+// rearrangement, not an energy source), +0.21 %, -0.03 %: fails the largest speed only
+// (expected_failures(1)).
 #include <boost/test/unit_test.hpp>
 
 #include <algorithm>
