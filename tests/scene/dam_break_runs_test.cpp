@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -31,6 +32,41 @@ using namespace molsph;
 namespace fs = std::filesystem;
 
 using namespace molsph_test;
+
+namespace {
+
+/// A quiet run without VTK output into a fresh temporary folder molsph_test_NAME, outputs every 0.05 s.
+RunOptions quiet_run(const std::string& scene, const std::string& formulation, std::vector<std::string> assignments,
+                     double t_end, const std::string& name) {
+  RunOptions o;
+  o.scene = scene;
+  o.formulation = formulation;
+  o.assignments = std::move(assignments);
+  o.t_end = t_end;
+  o.output_every = 0.05;
+  o.vtk = false;
+  o.quiet = true;
+  o.output = fs::temp_directory_path() / ("molsph_test_" + name);
+  fs::remove_all(o.output);
+  return o;
+}
+
+/// Checks every output row of a run's series.csv for no particle penetrated or escaped; returns
+/// the largest rise of kinetic + potential + internal energy above its initial value, / PE(0).
+double checked_energy_rise(const std::vector<std::vector<double>>& rows, const std::vector<std::string>& h) {
+  const auto col = [&](const char* name) { return static_cast<std::size_t>(column_index(h, name)); };
+  const std::size_t ke = col("kinetic_energy"), pe = col("potential_energy"), ie = col("internal_energy");
+  const double e0 = rows.front()[ke] + rows.front()[pe] + rows.front()[ie];
+  double rise = 0.0;
+  for (const auto& row : rows) {
+    BOOST_TEST(row[col("penetrated")] == 0.0);
+    BOOST_TEST(row[col("escaped")] == 0.0);
+    rise = std::max(rise, row[ke] + row[pe] + row[ie] - e0);
+  }
+  return rise / rows.front()[pe];
+}
+
+}  // namespace
 
 BOOST_AUTO_TEST_SUITE(dam_break_runs)
 
@@ -170,37 +206,21 @@ BOOST_AUTO_TEST_SUITE(dam_break_dummy_walls)
 BOOST_AUTO_TEST_CASE(every_formulation_short_coarse_run) {
   for (const std::string formulation : {"standard", "corrected", "standard-corrected"})
     for (bool slope : {false, true}) {
-      RunOptions o;
-      o.scene = slope ? "dam-break-slope" : "dam-break";
-      o.formulation = formulation;
-      o.assignments = {"dx=0.1", "walls=dummy"};
-      o.t_end = 0.5;
-      o.output_every = 0.05;
-      o.vtk = false;
-      o.quiet = true;
-      o.output = fs::temp_directory_path() / ("molsph_test_dummy_" + o.scene + "_" + formulation);
-      fs::remove_all(o.output);
+      const std::string scene = slope ? "dam-break-slope" : "dam-break";
+      const RunOptions o = quiet_run(scene, formulation, {"dx=0.1", "walls=dummy"}, 0.5,
+                                     "dummy_" + scene + "_" + formulation);
       const RunResult r = run_simulation(o);
       BOOST_TEST_CONTEXT(formulation << (slope ? ", slope" : ", flat")) {
         BOOST_TEST(r.status == "ok", r.message);
         std::vector<std::string> h;
         const auto rows = read_series(o.output / "series.csv", h);
         BOOST_REQUIRE(rows.size() == 11u);
-        const auto col = [&](const char* name) { return static_cast<std::size_t>(column_index(h, name)); };
-        const std::size_t Z = col("Z"), ke = col("kinetic_energy"), pe = col("potential_energy"),
-                          we = col("wall_energy"), ie = col("internal_energy");
-        const double e0 = rows.front()[ke] + rows.front()[pe] + rows.front()[ie];
-        double rise = 0.0;
-        for (const auto& row : rows) {
-          BOOST_TEST(row[col("penetrated")] == 0.0);
-          BOOST_TEST(row[col("escaped")] == 0.0);
-          BOOST_TEST(row[we] == 0.0);
-          rise = std::max(rise, row[ke] + row[pe] + row[ie] - e0);
-        }
-        BOOST_TEST_MESSAGE("largest energy rise / PE(0) " << rise / rows.front()[pe] << ", Z at the end "
-                                                          << rows.back()[Z]);
-        BOOST_TEST(rise <= 0.02 * rows.front()[pe]);
-        BOOST_TEST(rows.back()[Z] > 2.0);
+        const double rise = checked_energy_rise(rows, h);
+        for (const auto& row : rows) BOOST_TEST(row[static_cast<std::size_t>(column_index(h, "wall_energy"))] == 0.0);
+        const double z_end = rows.back()[static_cast<std::size_t>(column_index(h, "Z"))];
+        BOOST_TEST_MESSAGE("largest energy rise / PE(0) " << rise << ", Z at the end " << z_end);
+        BOOST_TEST(rise <= 0.02);
+        BOOST_TEST(z_end > 2.0);
       }
     }
 }
@@ -224,44 +244,20 @@ BOOST_AUTO_TEST_CASE(corrected_formulations_pass_their_former_failures) {
     double t_end;  // past the failure without the term
   };
   for (const Case& c : {Case{"corrected", 0.5}, Case{"standard-corrected", 0.85}}) {
-    RunOptions o;
-    o.scene = "dam-break";
-    o.formulation = c.formulation;
-    o.assignments = {"dx=0.04", "walls=dummy"};
-    o.t_end = c.t_end;
-    o.output_every = 0.05;
-    o.vtk = false;
-    o.quiet = true;
-    o.output = fs::temp_directory_path() / ("molsph_test_wall_viscosity_" + c.formulation);
-    fs::remove_all(o.output);
+    const RunOptions o = quiet_run("dam-break", c.formulation, {"dx=0.04", "walls=dummy"}, c.t_end,
+                                   "wall_viscosity_" + c.formulation);
     const RunResult r = run_simulation(o);
     BOOST_TEST_CONTEXT(c.formulation) {
       BOOST_TEST(r.status == "ok", r.message);
       std::vector<std::string> h;
-      const auto rows = read_series(o.output / "series.csv", h);
-      const auto col = [&](const char* name) { return static_cast<std::size_t>(column_index(h, name)); };
-      const std::size_t ke = col("kinetic_energy"), pe = col("potential_energy"), ie = col("internal_energy");
-      const double e0 = rows.front()[ke] + rows.front()[pe] + rows.front()[ie];
-      double rise = 0.0;
-      for (const auto& row : rows) {
-        BOOST_TEST(row[col("penetrated")] == 0.0);
-        BOOST_TEST(row[col("escaped")] == 0.0);
-        rise = std::max(rise, row[ke] + row[pe] + row[ie] - e0);
-      }
-      BOOST_TEST_MESSAGE("largest energy rise / PE(0) " << rise / rows.front()[pe]);
-      BOOST_TEST(rise <= 0.02 * rows.front()[pe]);
+      const double rise = checked_energy_rise(read_series(o.output / "series.csv", h), h);
+      BOOST_TEST_MESSAGE("largest energy rise / PE(0) " << rise);
+      BOOST_TEST(rise <= 0.02);
     }
   }
-  RunOptions o;
-  o.scene = "dam-break";
-  o.formulation = "corrected";
-  o.assignments = {"dx=0.04", "walls=dummy", "wall_alpha=0"};
-  o.t_end = 0.5;
-  o.vtk = false;
-  o.quiet = true;
-  o.output = fs::temp_directory_path() / "molsph_test_wall_viscosity_off";
-  fs::remove_all(o.output);
-  const RunResult r = run_simulation(o);
+  const RunResult r =
+      run_simulation(quiet_run("dam-break", "corrected", {"dx=0.04", "walls=dummy", "wall_alpha=0"}, 0.5,
+                               "wall_viscosity_off"));
   BOOST_TEST(r.status == "unstable");
   BOOST_TEST(r.message.find("passed through a wall") != std::string::npos, r.message);
 }
