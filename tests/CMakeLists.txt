@@ -82,6 +82,13 @@ set_tests_properties(corrected_drop_runs_corrected corrected_drop_runs_standard_
   hydrostatic_column_corrected_dummy_walls dam_break_wall_viscosity
   corrected_drop_runs_standard PROPERTIES LABELS sanitizer_repeat)
 
+# The longest suites start first (CTest runs a set in descending COST when it has no timings of
+# its own, as in a fresh clone): otherwise one of them can be the last to start and run alone on
+# one core (energy_rate, 124 s at the end of the sanitizer phase of 2026-12-17).
+set_tests_properties(resume runaway_guard energy_rate dam_break_dummy_walls sigkill_leaves_whole_files
+  hostile_signals_late dam_break_wall_viscosity hydrostatic_column_corrected hydrostatic_column_corrected_dummy_walls
+  PROPERTIES COST 100)
+
 # Byte-for-byte references written by the release preset's build (golden/golden_outputs_test.cpp):
 # other flags (the sanitizer preset has no -march=native, hence no FMA contraction) give other
 # last digits, so that preset leaves them out.
