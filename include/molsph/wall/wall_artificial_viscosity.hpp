@@ -20,16 +20,18 @@
 //
 // Why: the corrected formulations have no pair viscosity (corrected SPH damps with a stress, eq.
 // 30-33), or standard SPH's on every pair without XSPH (standard-corrected), whose wall sums
-// (v_w = 0) halve standard SPH's drift towards a wall. With the extrapolated wall pressure alone
+// (v_w = 0) slow standard SPH's drift towards a wall. With the extrapolated wall pressure alone
 // nothing resists a fluid particle creeping into the wall where the pressure is low (the foot of
 // the dam-break front) or where the fluid behind it pushes (the far-wall impact). Measured on the
 // dam break (dx = 0.04, dummy walls): without the term corrected SPH loses the front's foot through
 // the floor at T = 1.68 and standard-corrected a particle through the far wall at T = 3.45; with
 // A = 0.5 corrected SPH still loses one through the floor under the returning wave (T = 5.68);
-// with A = 1, the corrected formulations' default, both run to T = 8 (paper/dam_break.md).
+// with A = 1, the corrected formulations' default, both run to T = 8 (at dx = 0.02 corrected SPH
+// still loses a particle of its bottom row through the floor: paper/dam_break.md).
 //
-// It dissipates: with the walls fixed, sum_i m_i v_i . dv_i/dt = sum_(i,w) m_i m_w Pi_iw (-W'(r)/r)
-// (x_iw . n_w)(v_iw . n_w) <= 0, since Pi_iw > 0 only where the last product is negative and W' <= 0.
+// It dissipates: the walls do not move along their normals (v_w . n_w = 0, also for wall_slip =
+// free), so sum_i m_i v_i . dv_i/dt = sum_(i,w) m_i m_w Pi_iw (-W'(r)/r) (x_iw . n_w)(v_iw . n_w) <= 0,
+// since Pi_iw > 0 only where the last product is negative and W' <= 0.
 // It uses eq. (24)'s sharp switch whatever av_switch is. A fluid row's wall neighbours are the tail
 // of its (ascending) neighbour list, so the pass visits fluid-wall pairs only; runs without dummy
 // walls, or with A = 0, do not build it.
