@@ -13,6 +13,7 @@
 #include "molsph/core/error.hpp"
 #include "molsph/core/state_layout.hpp"
 #include "molsph/kernel/cubic_spline.hpp"
+#include "molsph/neighbour/brute_force.hpp"
 #include "molsph/neighbour/neighbour_list.hpp"
 #include "molsph/physics/tait_eos.hpp"
 #include "molsph/scene/scene.hpp"
@@ -30,13 +31,7 @@ const TaitEos kEos{5.61e5, 7.0, 1000.0, 0.0};
 /// Every pair closer than 2h, rows ascending (as the Verlet lists and the wall filter give them).
 NeighbourList all_pairs(const Eigen::Matrix2Xd& x) {
   NeighbourList nl;
-  nl.radius = 2.0 * kH;
-  nl.offsets.assign(1, 0);
-  for (long i = 0; i < x.cols(); ++i) {
-    for (long j = 0; j < x.cols(); ++j)
-      if ((x.col(i) - x.col(j)).norm() < 2.0 * kH) nl.indices.push_back(static_cast<ParticleIndex>(j));
-    nl.offsets.push_back(static_cast<long>(nl.indices.size()));
-  }
+  BruteForceSearch<2>().build(x, 2.0 * kH, nl);
   return nl;
 }
 
