@@ -1,4 +1,6 @@
-// Standard SPH (eq. 22-29): the right-hand side overwrites every entry, is a pure function of
+// Standard SPH (eq. 22-29): the right-hand side is the equations' sums (against an all-pairs
+// implementation of them here, also in a shuffled particle order where the vectorised loops'
+// lanes carry very different neighbour counts), overwrites every entry, is a pure function of
 // the state, conserves linear and angular momentum to round-off, keeps a uniform state at rest
 // at rest, and its pressure pushes particles apart (the sign reading of eq. 22, note 2).
 #include <boost/test/data/monomorphic.hpp>
@@ -6,7 +8,9 @@
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
+#include <algorithm>
 #include <limits>
+#include <numeric>
 #include <random>
 #include <vector>
 
@@ -57,9 +61,90 @@ Drop make_drop(const std::string& kernel, long particles, double skin, unsigned 
 }
 
 
+/// dy/dt of eq. (22), (23)/(29), (28) with Monaghan's viscosity (24)-(26) for the cubic spline,
+/// written from the equations over all pairs (no neighbour list, no lanes): what the
+/// formulation's vectorised loops must reproduce.
+std::vector<double> all_pairs_rhs(const SphModel<2>& model, const ConstStateView<2>& y, double alpha, double beta,
+                                  double eps) {
+  const long n = y.particles();
+  const double h = model.h, sigma = 10.0 / (7.0 * M_PI * h * h);
+  auto w = [&](double r) {
+    const double q = r / h;
+    return q < 1.0 ? sigma * (1.0 - 1.5 * q * q + 0.75 * q * q * q) : q < 2.0 ? sigma * 0.25 * std::pow(2.0 - q, 3) : 0.0;
+  };
+  auto dw = [&](double r) {  // dW/dr
+    const double q = r / h;
+    return q < 1.0 ? sigma / h * (-3.0 * q + 2.25 * q * q) : q < 2.0 ? -sigma / h * 0.75 * std::pow(2.0 - q, 2) : 0.0;
+  };
+  const auto& m = model.mass;
+  Eigen::Matrix2Xd u = y.v;  // XSPH, eq. (28)
+  for (long i = 0; i < n; ++i)
+    for (long j = 0; j < n; ++j)
+      u.col(i) += eps * m[j] * (y.v.col(j) - y.v.col(i)) / (0.5 * (y.rho[i] + y.rho[j])) *
+                  w((y.x.col(i) - y.x.col(j)).norm());
+  std::vector<double> f(static_cast<std::size_t>(5 * n), 0.0);
+  StateView<2> dy(StateLayout<2>{n}, f.data());
+  for (long i = 0; i < n; ++i) {
+    for (long j = 0; j < n; ++j) {
+      const Eigen::Vector2d xij = y.x.col(i) - y.x.col(j);
+      const double r = xij.norm();
+      if (j == i || r >= 2.0 * h) continue;
+      const Eigen::Vector2d grad = dw(r) * xij / r;
+      const double vr = (y.v.col(i) - y.v.col(j)).dot(xij);
+      const double mu = h * vr / (r * r + 0.01 * h * h);
+      const double c = 0.5 * (model.eos.sound_speed(y.rho[i]) + model.eos.sound_speed(y.rho[j]));
+      const double pi = vr < 0.0 ? (-alpha * c * mu + beta * mu * mu) / (0.5 * (y.rho[i] + y.rho[j])) : 0.0;
+      const double pi_i = model.eos.pressure(y.rho[i]) / (y.rho[i] * y.rho[i]);
+      const double pi_j = model.eos.pressure(y.rho[j]) / (y.rho[j] * y.rho[j]);
+      dy.v.col(i) -= m[j] * (pi_i + pi_j + pi) * grad;
+      dy.rho[i] += y.rho[i] * m[j] / y.rho[j] * (u.col(i) - u.col(j)).dot(grad);
+    }
+    dy.x.col(i) = u.col(i);
+  }
+  return f;
+}
+
 }  // namespace
 
 BOOST_AUTO_TEST_SUITE(standard_sph)
+
+// The vectorised pair loops (neighbour/neighbour_tiles.hpp) against the equations. In the
+// scene's order neighbouring particles have similar neighbour counts; shuffled, the lanes of a
+// block have very different ones and most lanes run on padding for part of the block. The
+// tolerance: the two sum the same ~20 terms per particle in different orders, with and without
+// FMAs, each term exact to ~1e-16 of the largest; the sums cancel (pressure forces balance to
+// a few percent of a term), so 1e-12 of the largest term's scale is round-off with margin,
+// while a missing or doubled pair moves a particle's sum by a whole term (~1e-2 of the scale).
+BOOST_DATA_TEST_CASE(right_hand_side_is_the_all_pairs_sum, bdata::make({false, true}), shuffled) {
+  Drop d = make_drop("cubic-spline", 300, 0.1);
+  StateView<2> v(d.system->layout(), d.y.data());
+  if (shuffled) {
+    std::vector<long> perm(static_cast<std::size_t>(v.particles()));
+    std::iota(perm.begin(), perm.end(), 0L);
+    std::shuffle(perm.begin(), perm.end(), std::mt19937_64(11));
+    const Eigen::Matrix2Xd x = v.x, vel = v.v;
+    const Eigen::VectorXd rho = v.rho;
+    for (std::size_t k = 0; k < perm.size(); ++k) {
+      v.x.col(static_cast<long>(k)) = x.col(perm[k]);
+      v.v.col(static_cast<long>(k)) = vel.col(perm[k]);
+      v.rho[static_cast<long>(k)] = rho[perm[k]];
+    }
+    // The drop's particles have different masses by ring: shuffle them alongside.
+    const Eigen::VectorXd m = d.model->mass;
+    for (std::size_t k = 0; k < perm.size(); ++k) d.model->mass[static_cast<long>(k)] = m[perm[k]];
+  }
+  std::vector<double> f(d.y.size());
+  d.system->rhs(0.0, d.y.data(), f.data());
+  const ConstStateView<2> y(d.system->layout(), d.y.data());
+  const std::vector<double> expected = all_pairs_rhs(*d.model, y, 0.5, 0.5, 0.5);
+  const ConstStateView<2> got(d.system->layout(), f.data()), want(d.system->layout(), expected.data());
+  const double acc_scale = want.v.cwiseAbs().maxCoeff(), rho_scale = want.rho.cwiseAbs().maxCoeff(),
+               u_scale = want.x.cwiseAbs().maxCoeff();
+  BOOST_TEST_REQUIRE(acc_scale > 0.0);
+  BOOST_TEST((got.v - want.v).cwiseAbs().maxCoeff() <= 1e-12 * acc_scale);
+  BOOST_TEST((got.rho - want.rho).cwiseAbs().maxCoeff() <= 1e-12 * rho_scale);
+  BOOST_TEST((got.x - want.x).cwiseAbs().maxCoeff() <= 1e-12 * u_scale);
+}
 
 BOOST_DATA_TEST_CASE(rhs_overwrites_every_entry_and_is_pure, bdata::make(kernel_names()), kernel) {
   Drop d = make_drop(kernel, 400, 0.1);

@@ -1,9 +1,21 @@
-// Golden outputs: standard SPH's final.csv and series.csv, for five short runs, byte for byte
-// those of commit 4cb45bf (the code before the architecture rework of issue 10). A refactoring
-// that reorders one floating-point operation in a pair loop, the time step or a diagnostic
-// changes the last digits of these files and fails here; a deliberate change of the numbers
-// must regenerate the files and say why in its commit. A column added to series.csv since is
-// left out of the comparison (kColumnsSince4cb45bf): every other byte must still be 4cb45bf's.
+// Golden outputs: standard SPH's final.csv and series.csv for five short runs.
+//
+// tests/golden/data holds them byte for byte as the vectorised pair loops of issue 13 make them
+// (neighbour/neighbour_tiles.hpp). A refactoring that reorders one floating-point operation in a
+// pair loop, the time step or a diagnostic changes the last digits of these files and fails
+// here; a deliberate change of the numbers must regenerate the files and say why in its commit.
+//
+// tests/golden/data_4cb45bf holds the same runs as commit 4cb45bf wrote them (the code before
+// the architecture rework of issue 10, with scalar pair loops). The vectorised loops do each
+// lane's sums in the same order, but GCC contracts a*b+c into FMAs differently in vector code, so
+// they agree with 4cb45bf to round-off only: measured when the loops changed, at most 1.4e-13 of
+// a column's largest magnitude in final.csv, 7.3e-13 in series.csv, and 5.9e-11 in the adaptive
+// step size of the Dormand-Prince run (whose controller divides by a difference of estimates).
+// The second test holds them to 1e-9 of each column's largest magnitude: 17x the largest
+// measured round-off difference, while a changed term, sign or coefficient of the physics moves
+// these runs' outputs by far more: a 1 % larger alpha (0.0101 on the drop, 0.101 on the dam
+// break) moves final.csv's p by 3.5e-4 and 8.0e-3 of its largest magnitude (measured).
+// Columns added since 4cb45bf are not in its files and are not compared there.
 //
 // The reference bits are those of the release preset's flags (-O3 -march=native, where GCC
 // contracts a*b+c into FMAs): the sanitizer preset builds without -march=native, so these
@@ -12,7 +24,9 @@
 #include <boost/test/unit_test.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -24,8 +38,8 @@ using namespace molsph_test;
 namespace {
 
 struct GoldenRun {
-  const char* name;  // folder under tests/golden/data
-  const char* args;  // the command line of 4cb45bf's run (without --output)
+  const char* name;  // folder under tests/golden/data and data_4cb45bf
+  const char* args;  // the command line of the run (without --output), also 4cb45bf's
 };
 
 std::ostream& operator<<(std::ostream& os, const GoldenRun& g) { return os << g.name; }
@@ -39,37 +53,29 @@ const GoldenRun kRuns[] = {
     {"dam_break_slope", "run dam-break-slope --set dx=0.1 --t-end 0.3 --vtk off --quiet"},
 };
 
-/// Series columns added after 4cb45bf, each a new measure that changes none of the others:
-/// series.csv is compared without them (and must have them, past the header's "t").
-const char* const kColumnsSince4cb45bf[] = {
-    "energy_rate",  // the dam breaks' dE/dt, from a second formulation evaluation (issue 11 item 4)
-};
+/// A CSV of a header and rows of numbers, by column.
+struct NumericCsv {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;
 
-/// `csv` with column `name` removed from every line (a CSV of plain numbers and names).
-std::string without_column(const std::string& csv, const std::string& name) {
-  std::string out;
-  long index = -1;
-  std::size_t start = 0;
-  while (start < csv.size()) {
-    const std::size_t end = std::min(csv.find('\n', start), csv.size());
-    std::vector<std::string> fields;
-    for (std::size_t f = start;;) {
-      const std::size_t comma = std::min(csv.find(',', f), end);
-      fields.push_back(csv.substr(f, comma - f));
-      if (comma >= end) break;
-      f = comma + 1;
+  explicit NumericCsv(const std::string& text) {
+    std::istringstream in(text);
+    std::string line;
+    std::getline(in, line);
+    for (std::istringstream h(line); std::getline(h, line, ',');) names.push_back(line);
+    columns.resize(names.size());
+    while (std::getline(in, line)) {
+      std::istringstream row(line);
+      std::string field;
+      for (std::size_t k = 0; k < names.size() && std::getline(row, field, ','); ++k)
+        columns[k].push_back(std::stod(field));
     }
-    if (start == 0)
-      for (std::size_t k = 0; k < fields.size(); ++k)
-        if (fields[k] == name) index = static_cast<long>(k);
-    if (index >= 0 && static_cast<std::size_t>(index) < fields.size())
-      fields.erase(fields.begin() + index);
-    for (std::size_t k = 0; k < fields.size(); ++k) out += (k ? "," : "") + fields[k];
-    if (end < csv.size()) out += '\n';
-    start = end + 1;
   }
-  return out;
-}
+  [[nodiscard]] long index(const std::string& name) const {
+    const auto it = std::find(names.begin(), names.end(), name);
+    return it == names.end() ? -1 : static_cast<long>(it - names.begin());
+  }
+};
 
 /// The first line where two texts differ, for the failure message.
 std::string first_difference(const std::string& a, const std::string& b) {
@@ -93,24 +99,52 @@ std::string first_difference(const std::string& a, const std::string& b) {
 
 BOOST_AUTO_TEST_SUITE(golden_outputs)
 
-BOOST_DATA_TEST_CASE(standard_sph_outputs_are_those_of_4cb45bf, bdata::make(kRuns), run) {
+/// Runs `run` into a fresh temporary folder and returns it.
+std::filesystem::path run_into_temporary(const GoldenRun& run) {
   const auto dir = std::filesystem::temp_directory_path() / (std::string("molsph_golden_") + run.name);
   std::filesystem::remove_all(dir);
   const ProcessResult r = run_molsph(std::string(run.args) + " --output " + dir.string());
   BOOST_TEST_REQUIRE(r.status == 0, r.output);
+  return dir;
+}
+
+BOOST_DATA_TEST_CASE(standard_sph_outputs_are_the_golden_bytes, bdata::make(kRuns), run) {
+  const auto dir = run_into_temporary(run);
   const auto golden = std::filesystem::path(MOLSPH_SOURCE_DIR) / "tests" / "golden" / "data" / run.name;
   for (const char* file : {"final.csv", "series.csv"}) {
     const std::string expected = read_file(golden / file);
     BOOST_TEST_REQUIRE(!expected.empty(), "missing golden file " << (golden / file).string());
-    std::string now = read_file(dir / file);
-    if (std::string(file) == "series.csv" && std::string(run.name).starts_with("dam_break"))
-      for (const char* column : kColumnsSince4cb45bf) {
-        BOOST_TEST(now.substr(0, now.find('\n')).find(std::string(",") + column + ",") != std::string::npos,
-                   run.name << "/series.csv lacks column " << column);
-        now = without_column(now, column);
-      }
-    BOOST_TEST(now == expected, run.name << "/" << file << " differs from 4cb45bf's, "
+    const std::string now = read_file(dir / file);
+    BOOST_TEST(now == expected, run.name << "/" << file << " differs from the golden file, "
                                          << first_difference(expected, now));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+BOOST_DATA_TEST_CASE(standard_sph_outputs_agree_with_4cb45bf_to_round_off, bdata::make(kRuns), run) {
+  constexpr double tolerance = 1e-9;  // of a column's largest magnitude; see the file's comment
+  const auto dir = run_into_temporary(run);
+  const auto old = std::filesystem::path(MOLSPH_SOURCE_DIR) / "tests" / "golden" / "data_4cb45bf" / run.name;
+  for (const char* file : {"final.csv", "series.csv"}) {
+    const std::string expected_text = read_file(old / file);
+    BOOST_TEST_REQUIRE(!expected_text.empty(), "missing 4cb45bf file " << (old / file).string());
+    const NumericCsv expected(expected_text), now(read_file(dir / file));
+    for (std::size_t k = 0; k < expected.names.size(); ++k) {
+      const long c = now.index(expected.names[k]);
+      BOOST_TEST_REQUIRE(c >= 0, run.name << "/" << file << " lacks 4cb45bf's column " << expected.names[k]);
+      const auto& a = expected.columns[k];
+      const auto& b = now.columns[static_cast<std::size_t>(c)];
+      BOOST_TEST_REQUIRE(a.size() == b.size(), run.name << "/" << file << ": " << b.size() << " rows, 4cb45bf "
+                                                        << a.size());
+      double scale = 0.0, worst = 0.0;
+      for (std::size_t r = 0; r < a.size(); ++r) {
+        scale = std::max(scale, std::abs(a[r]));
+        worst = std::max(worst, std::abs(a[r] - b[r]));
+      }
+      BOOST_TEST(worst <= tolerance * scale, run.name << "/" << file << " column " << expected.names[k]
+                                                     << ": largest difference " << worst << " against "
+                                                     << tolerance << " x " << scale);
+    }
   }
   std::filesystem::remove_all(dir);
 }

@@ -37,6 +37,7 @@
 #include "molsph/formulation/density_diffusion_antuono2010.hpp"
 #include "molsph/formulation/formulation.hpp"
 #include "molsph/kernel/registry.hpp"
+#include "molsph/neighbour/neighbour_tiles.hpp"
 #include "molsph/physics/monaghan_artificial_viscosity.hpp"
 #include "molsph/physics/sph_model.hpp"
 #include "molsph/physics/xsph_monaghan1989.hpp"
@@ -100,6 +101,112 @@ class StandardSph final : public Formulation<Dim> {
     const auto u = transport_.velocity(y);
     if constexpr (Diffusion) diffusion_.prepare(model_, y, nl);
 
+    if constexpr (Diffusion) {
+      scalar_pass(y, nl, u, dydt);
+    } else {
+      if (viscosity_.pair_constants().smooth)
+        tiled_pass<true>(y, nl, u, dydt);
+      else
+        tiled_pass<false>(y, nl, u, dydt);
+    }
+  }
+
+ private:
+  using Velocities = Eigen::Matrix<double, Dim, Eigen::Dynamic>;
+
+  /// The pair sums of eq. (22), (23)/(29) and (28) with the particles of a block in SIMD lanes
+  /// (neighbour/neighbour_tiles.hpp; issue 13 item 1). Each lane computes its particle's sums
+  /// over its neighbours in the list's order, with the operations of scalar_pass in the same
+  /// order, and the padding adds exact zeros; the kernel and the viscosity's switch are selects,
+  /// not branches, so the lanes never diverge.
+  template <bool SmoothSwitch>
+  void tiled_pass(const ConstStateView<Dim>& y, const NeighbourList& nl, const Eigen::Ref<const Velocities>& u,
+                  StateView<Dim>& dydt) {
+    constexpr int L = kPairLanes;
+    const long n = y.particles();
+    const double* const x_all = y.x.data();
+    const double* const v_all = y.v.data();
+    const double* const rho_all = y.rho.data();
+    const double* const u_all = u.data();
+    const double* const m_all = model_.mass.data();
+    const double* const pr_all = pr_.data();
+    const double* const c_all = viscosity_.sound_speeds();
+    const auto viscosity_constants = viscosity_.pair_constants();
+    for_each_neighbour_tile<L>(nl, n, tiles_, [&](const NeighbourTile<L>& t) {
+      // Local copies: the vectoriser does not analyse loads through the closure's references.
+      const double* __restrict const x = x_all;
+      const double* __restrict const v = v_all;
+      const double* __restrict const rho = rho_all;
+      const double* __restrict const ut = u_all;
+      const double* __restrict const m = m_all;
+      const double* __restrict const pr = pr_all;
+      [[maybe_unused]] const double* __restrict const c = c_all;
+      [[maybe_unused]] const auto viscosity = viscosity_constants;
+      // Lane-major registers: the loop over the lanes is the vector loop, one neighbour step a
+      // pass (GCC vectorises only innermost loops here).
+      double xi[Dim][L], vi[Dim][L], ui[Dim][L], acc[Dim][L], div[L], pri[L], rhoi[L];
+      [[maybe_unused]] double ci[L];
+#pragma omp simd
+      for (int l = 0; l < L; ++l) {
+        const long i = t.i[l];
+#pragma GCC unroll 3
+        for (int k = 0; k < Dim; ++k) {
+          xi[k][l] = x[Dim * i + k];
+          vi[k][l] = v[Dim * i + k];
+          ui[k][l] = ut[Dim * i + k];
+          acc[k][l] = 0.0;
+        }
+        div[l] = 0.0;  // sum_j V_j (u_i - u_j) . grad_i W_ij
+        pri[l] = pr[i];
+        rhoi[l] = rho[i];
+        if constexpr (Viscosity::enabled) ci[l] = c[i];
+      }
+      for (int s = 0; s < t.width; ++s) {
+        const ParticleIndex* const js = t.j + s * L;
+#pragma omp simd
+        for (int l = 0; l < L; ++l) {
+          const long j = js[l];
+          double dx[Dim];
+#pragma GCC unroll 3
+          for (int k = 0; k < Dim; ++k) dx[k] = xi[k][l] - x[Dim * j + k];
+          double r2 = dx[0] * dx[0];
+#pragma GCC unroll 3
+          for (int k = 1; k < Dim; ++k) r2 += dx[k] * dx[k];
+          const double gf = kernel_.gradient_factor(std::sqrt(r2));
+          double grad[Dim];
+#pragma GCC unroll 3
+          for (int k = 0; k < Dim; ++k) grad[k] = gf * dx[k];
+          double coeff = pri[l] + pr[j];
+          if constexpr (Viscosity::enabled) {
+            double vr = (vi[0][l] - v[Dim * j]) * dx[0];
+#pragma GCC unroll 3
+            for (int k = 1; k < Dim; ++k) vr += (vi[k][l] - v[Dim * j + k]) * dx[k];
+            coeff += viscosity.template pair_with<SmoothSwitch>(ci[l], c[j], vr, r2, rhoi[l], rho[j]);
+          }
+          const double mc = m[j] * coeff;
+#pragma GCC unroll 3
+          for (int k = 0; k < Dim; ++k) acc[k][l] -= mc * grad[k];
+          double ug = (ui[0][l] - ut[Dim * j]) * grad[0];
+#pragma GCC unroll 3
+          for (int k = 1; k < Dim; ++k) ug += (ui[k][l] - ut[Dim * j + k]) * grad[k];
+          div[l] += m[j] / rho[j] * ug;
+        }
+      }
+      for (int l = 0; l < t.lanes; ++l) {
+        const long i = t.first + l;
+        for (int k = 0; k < Dim; ++k) dydt.v(k, i) = acc[k][l];
+        dydt.rho[i] = y.rho[i] * div[l];
+        dydt.x.col(i) = u.col(i);
+      }
+    });
+  }
+
+  /// The same sums particle by particle, with the density-diffusion term (whose pair term is
+  /// not written for lanes).
+  void scalar_pass(const ConstStateView<Dim>& y, const NeighbourList& nl, const Eigen::Ref<const Velocities>& u,
+                   StateView<Dim>& dydt) {
+    const long n = y.particles();
+    const auto& m = model_.mass;
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) {
       Eigen::Matrix<double, Dim, 1> acc = Eigen::Matrix<double, Dim, 1>::Zero();
@@ -126,13 +233,13 @@ class StandardSph final : public Formulation<Dim> {
     }
   }
 
- private:
   const SphModel<Dim>& model_;
   Kernel kernel_;
   Eigen::VectorXd pr_;
   Viscosity viscosity_;
   Transport transport_;
   std::conditional_t<Diffusion, DensityDiffusionWithCorrection<Dim, Kernel>, NoDensityDiffusion> diffusion_;
+  NeighbourTileBuffers tiles_;
 };
 
 /// Standard SPH's registry entry (registry.hpp): its name, parameters and the composition of

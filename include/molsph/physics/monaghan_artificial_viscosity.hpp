@@ -109,8 +109,9 @@ class MonaghanArtificialViscosity {
 
   /// eos gives c0 for the smooth switch's width.
   MonaghanArtificialViscosity(const Parameters& p, double h, long particles, const TaitEos& eos)
-      : alpha_(p.alpha), beta_(p.beta), h_(h), eta2_(p.eta2_factor * h * h),
-        smooth_(p.av_switch == Parameters::Switch::smooth), width_(p.av_switch_width * eos.c0()), c_(particles) {}
+      : constants_{p.alpha, p.beta, h, p.eta2_factor * h * h, p.av_switch == Parameters::Switch::smooth,
+                   p.av_switch_width * eos.c0()},
+        c_(particles) {}
 
   /// Per-particle pass, before the pair loop: the sound speed c_i for c_ij of eq. (26).
   void particle(long i, double rho, const TaitEos& eos) { c_[i] = eos.sound_speed(rho); }
@@ -119,17 +120,36 @@ class MonaghanArtificialViscosity {
   /// The operation order is the one the golden outputs were made with (tests/golden); the sharp
   /// switch is that code unchanged, the smooth one a branch on a constant of the run.
   [[nodiscard]] double pair(long i, long j, double vr, double r2, double rho_i, double rho_j) const {
-    const double mu_ij = h_ * vr / (r2 + eta2_);
-    const double pi_ij =
-        (-alpha_ * 0.5 * (c_[i] + c_[j]) * mu_ij + beta_ * mu_ij * mu_ij) / (0.5 * (rho_i + rho_j));
-    if (smooth_) return pi_ij * av_switch_weight(mu_ij, width_);
-    return vr < 0.0 ? pi_ij : 0.0;
+    return constants_.pair(c_[i], c_[j], vr, r2, rho_i, rho_j);
   }
 
+  /// The constants of Pi_ij by value: what the vectorised pair loops copy into the loop (their
+  /// sound speeds they gather through sound_speeds()).
+  struct PairConstants {
+    double alpha, beta, h, eta2;
+    bool smooth;
+    double width;  // w = av_switch_width * c0, m/s
+
+    /// Pi_ij from the sound speeds c_i, c_j (eq. 24-26) with the switch a compile-time choice:
+    /// the vector loops take it out of the loop (GCC 12 does not vectorise a select on a
+    /// loop-invariant bool).
+    template <bool Smooth>
+    [[nodiscard]] double pair_with(double c_i, double c_j, double vr, double r2, double rho_i, double rho_j) const {
+      const double mu_ij = h * vr / (r2 + eta2);
+      const double pi_ij = (-alpha * 0.5 * (c_i + c_j) * mu_ij + beta * mu_ij * mu_ij) / (0.5 * (rho_i + rho_j));
+      if constexpr (Smooth) return pi_ij * av_switch_weight(mu_ij, width);
+      else return vr < 0.0 ? pi_ij : 0.0;
+    }
+    [[nodiscard]] double pair(double c_i, double c_j, double vr, double r2, double rho_i, double rho_j) const {
+      return smooth ? pair_with<true>(c_i, c_j, vr, r2, rho_i, rho_j) : pair_with<false>(c_i, c_j, vr, r2, rho_i, rho_j);
+    }
+  };
+  [[nodiscard]] const PairConstants& pair_constants() const { return constants_; }
+  /// c_i of the last particle() pass.
+  [[nodiscard]] const double* sound_speeds() const { return c_.data(); }
+
  private:
-  double alpha_, beta_, h_, eta2_;
-  bool smooth_;
-  double width_;  // w = av_switch_width * c0, m/s
+  PairConstants constants_;
   Eigen::VectorXd c_;
 };
 
@@ -138,6 +158,11 @@ struct NoViscosity {
   static constexpr bool enabled = false;
   NoViscosity(const MonaghanViscosityParameters& /*p*/, double /*h*/, long /*particles*/, const TaitEos& /*eos*/) {}
   void particle(long /*i*/, double /*rho*/, const TaitEos& /*eos*/) {}
+  struct PairConstants {
+    bool smooth = false;
+  };
+  [[nodiscard]] PairConstants pair_constants() const { return {}; }
+  [[nodiscard]] const double* sound_speeds() const { return nullptr; }
 };
 
 /// Calls f with a pointer tag (nullptr) of the part the parameters switch on.

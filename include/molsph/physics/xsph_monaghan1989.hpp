@@ -22,6 +22,7 @@
 #include "molsph/core/parameter_set.hpp"
 #include "molsph/core/state_layout.hpp"
 #include "molsph/neighbour/neighbour_list.hpp"
+#include "molsph/neighbour/neighbour_tiles.hpp"
 
 namespace molsph {
 
@@ -53,17 +54,51 @@ class XsphMonaghan1989 {
   void prepare(const Kernel& kernel, const Eigen::VectorXd& m, const State& y, const NeighbourList& nl) {
     const long n = std::min(y.particles(), moving_);
     u_.rightCols(y.particles() - n) = y.v.rightCols(y.particles() - n);
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < n; ++i) {
-      Eigen::Matrix<double, Dim, 1> sum = Eigen::Matrix<double, Dim, 1>::Zero();
-      for (long s = nl.begin(i); s < nl.end(i); ++s) {
-        const long j = nl.indices[static_cast<std::size_t>(s)];
-        const double r = std::sqrt(squared_distance<Dim>(y.x.col(i), y.x.col(j)));
-        const double w = m[j] * kernel.value(r) / (0.5 * (y.rho[i] + y.rho[j]));
-        sum += w * (y.v.col(j) - y.v.col(i));
+    // The particles of a block in SIMD lanes (neighbour/neighbour_tiles.hpp): each lane sums
+    // its neighbours in the list's order; the padding (the self pair, v_j - v_i = 0) adds zeros.
+    constexpr int L = kPairLanes;
+    const double* const x_all = y.x.data();
+    const double* const v_all = y.v.data();
+    const double* const rho_all = y.rho.data();
+    const double* const m_all = m.data();
+    for_each_neighbour_tile<L>(nl, n, tiles_, [&](const NeighbourTile<L>& t) {
+      // Local copies: the vectoriser does not analyse loads through the closure's references.
+      const double* __restrict const x = x_all;
+      const double* __restrict const v = v_all;
+      const double* __restrict const rho = rho_all;
+      const double* __restrict const mass = m_all;
+      // Lane-major registers; the loop over the lanes is the vector loop, one neighbour a pass.
+      double xi[Dim][L], vi[Dim][L], rhoi[L], sums[Dim][L];
+#pragma omp simd
+      for (int l = 0; l < L; ++l) {
+        const long i = t.i[l];
+#pragma GCC unroll 3
+        for (int k = 0; k < Dim; ++k) {
+          xi[k][l] = x[Dim * i + k];
+          vi[k][l] = v[Dim * i + k];
+          sums[k][l] = 0.0;
+        }
+        rhoi[l] = rho[i];
       }
-      u_.col(i) = y.v.col(i) + eps_ * sum;
-    }
+      for (int s = 0; s < t.width; ++s) {
+        const ParticleIndex* const js = t.j + s * L;
+#pragma omp simd
+        for (int l = 0; l < L; ++l) {
+          const long j = js[l];
+          double r2 = 0.0;
+#pragma GCC unroll 3
+          for (int k = 0; k < Dim; ++k) {
+            const double d = xi[k][l] - x[Dim * j + k];
+            r2 += d * d;
+          }
+          const double w = mass[j] * kernel.value(std::sqrt(r2)) / (0.5 * (rhoi[l] + rho[j]));
+#pragma GCC unroll 3
+          for (int k = 0; k < Dim; ++k) sums[k][l] += w * (v[Dim * j + k] - vi[k][l]);
+        }
+      }
+      for (int l = 0; l < t.lanes; ++l)
+        for (int k = 0; k < Dim; ++k) u_(k, t.first + l) = v[Dim * (t.first + l) + k] + eps_ * sums[k][l];
+    });
   }
 
   /// The transport velocity of the last prepare().
@@ -76,6 +111,7 @@ class XsphMonaghan1989 {
   double eps_;
   long moving_;
   Velocities u_;
+  NeighbourTileBuffers tiles_;
 };
 
 /// The stand-in when eps = 0: the particles move with v.
