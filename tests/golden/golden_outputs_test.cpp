@@ -6,15 +6,17 @@
 // here; a deliberate change of the numbers must regenerate the files and say why in its commit.
 //
 // tests/golden/data_4cb45bf holds the same runs as commit 4cb45bf wrote them (the code before
-// the architecture rework of issue 10, with scalar pair loops). The vectorised loops do each
-// lane's sums in the same order, but GCC contracts a*b+c into FMAs differently in vector code, so
-// they agree with 4cb45bf to round-off only: measured when the loops changed, at most 1.4e-13 of
-// a column's largest magnitude in final.csv, 7.3e-13 in series.csv, and 5.9e-11 in the adaptive
-// step size of the Dormand-Prince run (whose controller divides by a difference of estimates).
-// The second test holds them to 1e-9 of each column's largest magnitude: 17x the largest
-// measured round-off difference, while a changed term, sign or coefficient of the physics moves
-// these runs' outputs by far more: a 1 % larger alpha (0.0101 on the drop, 0.101 on the dam
-// break) moves final.csv's p by 3.5e-4 and 8.0e-3 of its largest magnitude (measured).
+// the architecture rework of issue 10, with scalar pair loops). Since then the vectorised loops
+// contract a*b+c into FMAs differently from the scalar ones, and the Tait EOS takes whole powers
+// by repeated squaring instead of pow (physics/tait_eos.hpp), so the runs agree with 4cb45bf to
+// round-off only: measured when those changed, at most 1.5e-13 of a column's largest magnitude
+// in final.csv and 7.4e-13 in series.csv, except the adaptive step size of the Dormand-Prince
+// run, 3.1e-9: the controller divides by an error estimate that is a difference of two
+// solutions, ~rtol = 1e-5 of the state, so it amplifies the state's round-off by ~1e4-1e5.
+// The second test holds the columns to 1e-9 of their largest magnitude (1300x the largest
+// measured difference) and dt to 1e-6 (300x), while a changed term, sign or coefficient of the
+// physics moves these runs' outputs by far more: a 1 % larger alpha (0.0101 on the drop, 0.101
+// on the dam break) moves final.csv's p by 3.5e-4 and 8.0e-3 of its largest magnitude (measured).
 // Columns added since 4cb45bf are not in its files and are not compared there.
 //
 // The reference bits are those of the release preset's flags (-O3 -march=native, where GCC
@@ -122,7 +124,8 @@ BOOST_DATA_TEST_CASE(standard_sph_outputs_are_the_golden_bytes, bdata::make(kRun
 }
 
 BOOST_DATA_TEST_CASE(standard_sph_outputs_agree_with_4cb45bf_to_round_off, bdata::make(kRuns), run) {
-  constexpr double tolerance = 1e-9;  // of a column's largest magnitude; see the file's comment
+  constexpr double tolerance = 1e-9;       // of a column's largest magnitude; see the file's comment
+  constexpr double dt_tolerance = 1e-6;    // the adaptive step size's; see the file's comment
   const auto dir = run_into_temporary(run);
   const auto old = std::filesystem::path(MOLSPH_SOURCE_DIR) / "tests" / "golden" / "data_4cb45bf" / run.name;
   for (const char* file : {"final.csv", "series.csv"}) {
@@ -141,9 +144,10 @@ BOOST_DATA_TEST_CASE(standard_sph_outputs_agree_with_4cb45bf_to_round_off, bdata
         scale = std::max(scale, std::abs(a[r]));
         worst = std::max(worst, std::abs(a[r] - b[r]));
       }
-      BOOST_TEST(worst <= tolerance * scale, run.name << "/" << file << " column " << expected.names[k]
+      const double allowed = (expected.names[k] == "dt" ? dt_tolerance : tolerance) * scale;
+      BOOST_TEST(worst <= allowed, run.name << "/" << file << " column " << expected.names[k]
                                                      << ": largest difference " << worst << " against "
-                                                     << tolerance << " x " << scale);
+                                                     << allowed);
     }
   }
   std::filesystem::remove_all(dir);

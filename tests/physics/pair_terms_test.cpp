@@ -67,14 +67,16 @@ BOOST_AUTO_TEST_CASE(xsph_smooths_towards_the_neighbours_and_keeps_a_uniform_vel
   const CubicSpline<2> kernel(0.1);
   NeighbourList nl;
   BruteForceSearch<2>().build(y.x, 0.2, nl);
+  TiledNeighbourList<kPairLanes> tiles;
+  tiles.update(nl, n);
   XsphParameters p;
   XsphMonaghan1989<2> xsph(p, n, n);
   y.v.setConstant(2.0);
-  xsph.prepare(kernel, m, ConstStateView<2>(y), nl);
+  xsph.prepare(kernel, m, ConstStateView<2>(y), tiles);
   BOOST_TEST((xsph.velocity(y) - y.v).cwiseAbs().maxCoeff() == 0.0);
   y.v.setZero();
   y.v(0, 1) = 1.0;  // the middle particle moves; its neighbours do not
-  xsph.prepare(kernel, m, ConstStateView<2>(y), nl);
+  xsph.prepare(kernel, m, ConstStateView<2>(y), tiles);
   const auto u = xsph.velocity(y);
   BOOST_TEST(u(0, 1) < 1.0);
   BOOST_TEST(u(0, 0) > 0.0);

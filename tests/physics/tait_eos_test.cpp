@@ -34,4 +34,20 @@ BOOST_DATA_TEST_CASE(internal_energy_is_the_integral_of_p_over_rho_squared,
   }
 }
 
+// tait_power against std::pow: whole exponents 1..16 by repeated squaring, whose relative error
+// obeys err(x^(a+b)) <= err(x^a) + err(x^b) + u (u = 2^-53, one rounding a product), so
+// err(x^e) <= (e - 1) u, and pow's own is below u: e u in all (1.8e-15 at e = 16, where
+// squaring doubles the error four times); fractional exponents by pow itself (exact).
+// Densities from 0.5 to 1.5 rho0, wider than any run sees (a few percent).
+BOOST_DATA_TEST_CASE(tait_power_is_pow, bdata::make({1.0, 2.0, 6.0, 7.0, 16.0, 1.5, 7.5, 0.5, 17.0}), e) {
+  for (double x = 0.5; x <= 1.5; x += 0.0137) {
+    const double expected = std::pow(x, e), got = tait_power(x, e);
+    if (e == std::floor(e) && e <= 16.0)
+      BOOST_TEST(std::abs(got - expected) <= e * 0x1p-53 * expected, "x = " << x << ", e = " << e);
+    else
+      BOOST_TEST(got == expected, "x = " << x << ", e = " << e);
+  }
+  BOOST_TEST(std::isnan(tait_power(std::nan(""), e)));  // a NaN density stays NaN for the state check
+}
+
 BOOST_AUTO_TEST_SUITE_END()

@@ -78,7 +78,7 @@ template <int Dim, class Kernel, class Viscosity, class Transport, bool Diffusio
 class StandardSph final : public Formulation<Dim> {
  public:
   StandardSph(const SphModel<Dim>& model, const StandardSphParameters& p)
-      : model_(model), kernel_(model.h), pr_(model.particles()), viscosity_(p.viscosity, model.h, model.particles(), model.eos),
+      : model_(model), kernel_(model.h), pr_(model.particles()), volume_(model.particles()), viscosity_(p.viscosity, model.h, model.particles(), model.eos),
         transport_(p.xsph, model.particles(), model.moving_particles()), diffusion_(p.diffusion, p.correction, model) {}
 
   [[nodiscard]] const char* name() const override { return "standard"; }
@@ -88,16 +88,19 @@ class StandardSph final : public Formulation<Dim> {
     const long n = y.particles();
     const auto& m = model_.mass;
 
-    // Per-particle quantities: p_i / rho_i^2 (and the viscosity's sound speed).
+    // Per-particle quantities: p_i / rho_i^2, V_i (and the viscosity's sound speed).
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) {
       const double rho = y.rho[i];
       pr_[i] = model_.eos.pressure(rho) / (rho * rho);
+      volume_[i] = m[i] / rho;  // V_j of eq. (23): once per particle, not once per pair
       viscosity_.particle(i, rho, model_.eos);
     }
 
     // The transport velocity u = v* of eq. (28), needed for all j before the main pass.
-    if constexpr (Transport::enabled) transport_.prepare(kernel_, m, y, nl);
+    // The lane-major tiles of the lists, rebuilt only when the list changed (neighbour_tiles.hpp).
+    if constexpr (!Diffusion || Transport::enabled) tiles_.update(nl, n);
+    if constexpr (Transport::enabled) transport_.prepare(kernel_, m, y, tiles_);
     const auto u = transport_.velocity(y);
     if constexpr (Diffusion) diffusion_.prepare(model_, y, nl);
 
@@ -105,9 +108,9 @@ class StandardSph final : public Formulation<Dim> {
       scalar_pass(y, nl, u, dydt);
     } else {
       if (viscosity_.pair_constants().smooth)
-        tiled_pass<true>(y, nl, u, dydt);
+        tiled_pass<true>(y, u, dydt);
       else
-        tiled_pass<false>(y, nl, u, dydt);
+        tiled_pass<false>(y, u, dydt);
     }
   }
 
@@ -120,8 +123,7 @@ class StandardSph final : public Formulation<Dim> {
   /// order, and the padding adds exact zeros; the kernel and the viscosity's switch are selects,
   /// not branches, so the lanes never diverge.
   template <bool SmoothSwitch>
-  void tiled_pass(const ConstStateView<Dim>& y, const NeighbourList& nl, const Eigen::Ref<const Velocities>& u,
-                  StateView<Dim>& dydt) {
+  void tiled_pass(const ConstStateView<Dim>& y, const Eigen::Ref<const Velocities>& u, StateView<Dim>& dydt) {
     constexpr int L = kPairLanes;
     const long n = y.particles();
     const double* const x_all = y.x.data();
@@ -130,9 +132,10 @@ class StandardSph final : public Formulation<Dim> {
     const double* const u_all = u.data();
     const double* const m_all = model_.mass.data();
     const double* const pr_all = pr_.data();
+    const double* const volume_all = volume_.data();
     const double* const c_all = viscosity_.sound_speeds();
     const auto viscosity_constants = viscosity_.pair_constants();
-    for_each_neighbour_tile<L>(nl, n, tiles_, [&](const NeighbourTile<L>& t) {
+    tiles_.for_each(n, [&](const NeighbourTile<L>& t) {
       // Local copies: the vectoriser does not analyse loads through the closure's references.
       const double* __restrict const x = x_all;
       const double* __restrict const v = v_all;
@@ -140,6 +143,7 @@ class StandardSph final : public Formulation<Dim> {
       const double* __restrict const ut = u_all;
       const double* __restrict const m = m_all;
       const double* __restrict const pr = pr_all;
+      const double* __restrict const volume = volume_all;
       [[maybe_unused]] const double* __restrict const c = c_all;
       [[maybe_unused]] const auto viscosity = viscosity_constants;
       // Lane-major registers: the loop over the lanes is the vector loop, one neighbour step a
@@ -189,7 +193,7 @@ class StandardSph final : public Formulation<Dim> {
           double ug = (ui[0][l] - ut[Dim * j]) * grad[0];
 #pragma GCC unroll 3
           for (int k = 1; k < Dim; ++k) ug += (ui[k][l] - ut[Dim * j + k]) * grad[k];
-          div[l] += m[j] / rho[j] * ug;
+          div[l] += volume[j] * ug;
         }
       }
       for (int l = 0; l < t.lanes; ++l) {
@@ -235,11 +239,11 @@ class StandardSph final : public Formulation<Dim> {
 
   const SphModel<Dim>& model_;
   Kernel kernel_;
-  Eigen::VectorXd pr_;
+  Eigen::VectorXd pr_, volume_;
   Viscosity viscosity_;
   Transport transport_;
   std::conditional_t<Diffusion, DensityDiffusionWithCorrection<Dim, Kernel>, NoDensityDiffusion> diffusion_;
-  NeighbourTileBuffers tiles_;
+  TiledNeighbourList<kPairLanes> tiles_;  // of the last evaluation's list
 };
 
 /// Standard SPH's registry entry (registry.hpp): its name, parameters and the composition of

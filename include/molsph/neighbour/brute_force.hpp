@@ -16,6 +16,7 @@ class BruteForceSearch final : public NeighbourSearch<Dim> {
     out.radius = radius;
     out.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
     out.indices.clear();
+    out.generation = 0;  // a new content; VerletList stamps it
     for (long i = 0; i < n; ++i) {
       for (long j = 0; j < n; ++j)
         if (squared_distance<Dim>(x.col(i), x.col(j)) < r2)

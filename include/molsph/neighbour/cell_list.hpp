@@ -28,6 +28,7 @@ class CellListSearch final : public NeighbourSearch<Dim> {
     out.radius = radius;
     out.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
     out.indices.clear();
+    out.generation = 0;  // a new content; VerletList stamps it
     if (n == 0) return;
     bin(x, radius);
 

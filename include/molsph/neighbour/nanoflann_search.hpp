@@ -30,6 +30,7 @@ class NanoflannSearch final : public NeighbourSearch<Dim> {
     out.radius = radius;
     out.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
     out.indices.clear();
+    out.generation = 0;  // a new content; VerletList stamps it
     nanoflann::SearchParams params;
     params.sorted = false;  // sorted by index below, not by distance
     const double r2 = radius * radius;

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -18,12 +19,22 @@ struct NeighbourList {
   std::vector<long> offsets{0};       // size particles() + 1
   std::vector<ParticleIndex> indices;  // size pairs()
   double radius = 0.0;                 // every listed pair is closer than this
+  // 0: unknown. Otherwise unique in the process to this content of this list (VerletList stamps
+  // each build), so that data derived from a list (neighbour_tiles.hpp) is rebuilt only when the
+  // list changes. Whoever changes a list without stamping it sets 0.
+  std::uint64_t generation = 0;
 
   [[nodiscard]] long particles() const { return static_cast<long>(offsets.size()) - 1; }
   [[nodiscard]] long pairs() const { return static_cast<long>(indices.size()); }
   [[nodiscard]] long begin(long i) const { return offsets[static_cast<std::size_t>(i)]; }
   [[nodiscard]] long end(long i) const { return offsets[static_cast<std::size_t>(i) + 1]; }
 };
+
+/// A fresh generation stamp for NeighbourList::generation.
+inline std::uint64_t next_neighbour_list_generation() {
+  static std::atomic<std::uint64_t> next{1};
+  return next.fetch_add(1, std::memory_order_relaxed);
+}
 
 /// Positions as the state views hand them out: Dim x n, column i is particle i.
 template <int Dim>

@@ -24,6 +24,7 @@ class VerletList {
   const NeighbourList& update(const PositionsRef<Dim>& x) {
     if (!valid_for(x)) {
       search_->build(x, radius_ + skin_, list_);
+      list_.generation = next_neighbour_list_generation();
       built_at_.resize(Dim, x.cols());
       parallel::for_blocks(x.cols(), [&](long begin, long end) {
         built_at_.middleCols(begin, end - begin) = x.middleCols(begin, end - begin);

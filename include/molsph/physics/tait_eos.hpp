@@ -10,6 +10,24 @@
 
 namespace molsph {
 
+/// x^e, by repeated squaring when e is a whole number from 1 to 16 (the Tait exponent 7 and the
+/// sound speed's 6), otherwise std::pow. The EOS runs for every particle in every evaluation, and
+/// pow was 10 % of a standard-SPH drop run once the pair loops were vectorised (perf, 1e5
+/// particles); the product is within a few ulp of pow (tests/physics/tait_eos_test.cpp).
+[[nodiscard]] inline double tait_power(double x, double e) {
+  if (e >= 1.0 && e <= 16.0 && e == std::floor(e)) {
+    auto n = static_cast<unsigned>(e);
+    double result = 1.0, base = x;
+    for (;;) {
+      if (n & 1U) result *= base;
+      n >>= 1U;
+      if (n == 0U) return result;
+      base *= base;
+    }
+  }
+  return std::pow(x, e);
+}
+
 struct TaitEos {
   double B = 2.857e8;       // Pa
   double gamma = 7.0;
@@ -17,10 +35,10 @@ struct TaitEos {
   double p_background = 0.0;
 
   [[nodiscard]] double pressure(double rho) const {
-    return B * (std::pow(rho / rho0, gamma) - 1.0) + p_background;
+    return B * (tait_power(rho / rho0, gamma) - 1.0) + p_background;
   }
   [[nodiscard]] double sound_speed(double rho) const {
-    return std::sqrt(gamma * B / rho0 * std::pow(rho / rho0, gamma - 1.0));
+    return std::sqrt(gamma * B / rho0 * tait_power(rho / rho0, gamma - 1.0));
   }
   /// Reference sound speed c0 = sqrt(gamma B / rho0).
   [[nodiscard]] double c0() const { return std::sqrt(gamma * B / rho0); }

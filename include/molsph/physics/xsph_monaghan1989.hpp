@@ -49,9 +49,10 @@ class XsphMonaghan1989 {
   XsphMonaghan1989(const XsphParameters& p, long particles, long moving)
       : eps_(p.epsilon), moving_(moving), u_(Dim, particles) {}
 
-  /// v* of eq. (28) for every particle; must run before the pair loop.
+  /// v* of eq. (28) for every particle, from the formulation's tiling of its neighbour lists
+  /// (neighbour_tiles.hpp); must run before the pair loop.
   template <class Kernel, class State>
-  void prepare(const Kernel& kernel, const Eigen::VectorXd& m, const State& y, const NeighbourList& nl) {
+  void prepare(const Kernel& kernel, const Eigen::VectorXd& m, const State& y, const TiledNeighbourList<kPairLanes>& tiles) {
     const long n = std::min(y.particles(), moving_);
     u_.rightCols(y.particles() - n) = y.v.rightCols(y.particles() - n);
     // The particles of a block in SIMD lanes (neighbour/neighbour_tiles.hpp): each lane sums
@@ -61,7 +62,7 @@ class XsphMonaghan1989 {
     const double* const v_all = y.v.data();
     const double* const rho_all = y.rho.data();
     const double* const m_all = m.data();
-    for_each_neighbour_tile<L>(nl, n, tiles_, [&](const NeighbourTile<L>& t) {
+    tiles.for_each(n, [&](const NeighbourTile<L>& t) {
       // Local copies: the vectoriser does not analyse loads through the closure's references.
       const double* __restrict const x = x_all;
       const double* __restrict const v = v_all;
@@ -111,7 +112,6 @@ class XsphMonaghan1989 {
   double eps_;
   long moving_;
   Velocities u_;
-  NeighbourTileBuffers tiles_;
 };
 
 /// The stand-in when eps = 0: the particles move with v.

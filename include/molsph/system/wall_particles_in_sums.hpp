@@ -146,6 +146,7 @@ class WallParticlesInSums {
     }
     filtered_.offsets[static_cast<std::size_t>(n)] = k;
     filtered_.indices.resize(static_cast<std::size_t>(k));
+    filtered_.generation = full.generation == 0 ? 0 : next_neighbour_list_generation();
   }
 
   long fluid_;
