@@ -97,9 +97,9 @@ class StandardSph final : public Formulation<Dim> {
       viscosity_.particle(i, rho, model_.eos);
     }
 
-    // The transport velocity u = v* of eq. (28), needed for all j before the main pass.
     // The lane-major tiles of the lists, rebuilt only when the list changed (neighbour_tiles.hpp).
     if constexpr (!Diffusion || Transport::enabled) tiles_.update(nl, n);
+    // The transport velocity u = v* of eq. (28), needed for all j before the main pass.
     if constexpr (Transport::enabled) transport_.prepare(kernel_, m, y, tiles_);
     const auto u = transport_.velocity(y);
     if constexpr (Diffusion) diffusion_.prepare(model_, y, nl);
@@ -120,8 +120,9 @@ class StandardSph final : public Formulation<Dim> {
   /// The pair sums of eq. (22), (23)/(29) and (28) with the particles of a block in SIMD lanes
   /// (neighbour/neighbour_tiles.hpp; issue 13 item 1). Each lane computes its particle's sums
   /// over its neighbours in the list's order, with the operations of scalar_pass in the same
-  /// order, and the padding adds exact zeros; the kernel and the viscosity's switch are selects,
-  /// not branches, so the lanes never diverge.
+  /// order (GCC contracts them into FMAs differently in vector code: the results agree to
+  /// round-off, tests/golden), and the padding adds exact zeros; the kernel and the viscosity's
+  /// switch are selects, not branches, so the lanes never diverge.
   template <bool SmoothSwitch>
   void tiled_pass(const ConstStateView<Dim>& y, const Eigen::Ref<const Velocities>& u, StateView<Dim>& dydt) {
     constexpr int L = kPairLanes;
