@@ -327,9 +327,8 @@ class CorrectedSph final : public Formulation<Dim> {
     const long n = y.particles();
     tiles_.update(nl, n);
     const double* const x_all = y.x.data();
-    if (n == 0) return;
-    const double* const ws_all = weighted_stress_[0].data();
-    const double* const wsh_all = weighted_shepard_[0].data();
+    const double* const ws_all = weighted_stress_.data()->data();
+    const double* const wsh_all = weighted_shepard_.data()->data();
     tiles_.for_each(n, [&](const NeighbourTile<L>& t) {
       // Local copies: the vectoriser does not analyse loads through the closure's references.
       const double* __restrict const x = x_all;
