@@ -64,7 +64,6 @@
 #include "molsph/formulation/density_diffusion_antuono2010.hpp"
 #include "molsph/formulation/formulation.hpp"
 #include "molsph/kernel/registry.hpp"
-#include "molsph/neighbour/neighbour_tiles.hpp"
 #include "molsph/physics/sph_model.hpp"
 #include "molsph/physics/particle_shifting.hpp"
 #include "molsph/wall/wall_artificial_viscosity.hpp"
@@ -279,25 +278,27 @@ class CorrectedSph final : public Formulation<Dim> {
     }
 
     // Momentum (30).
-    if constexpr (Form == CorrectedMomentum::variational) {
-      variational_momentum(y, nl, dydt);
-    } else {
 #pragma omp parallel for schedule(static)
-      for (long i = 0; i < n; ++i) {
-        const auto si = static_cast<std::size_t>(i);
-        const auto xi = y.x.col(i);
-        Vector force = Vector::Zero();  // rho_i dv_i/dt
-        for (long s = nl.begin(i); s < nl.end(i); ++s) {
-          const long j = nl.indices[static_cast<std::size_t>(s)];
-          const auto sj = static_cast<std::size_t>(j);
-          const Vector dx = xi - y.x.col(j);
-          const double r = dx.norm();
-          const double w = kernel_.value(r);
-          const Vector grad_w = kernel_.gradient_factor(r) * dx;  // grad_{x_i} W(x_i - x_j)
+    for (long i = 0; i < n; ++i) {
+      const auto si = static_cast<std::size_t>(i);
+      const auto xi = y.x.col(i);
+      Vector force = Vector::Zero();  // rho_i dv_i/dt
+      for (long s = nl.begin(i); s < nl.end(i); ++s) {
+        const long j = nl.indices[static_cast<std::size_t>(s)];
+        const auto sj = static_cast<std::size_t>(j);
+        const Vector dx = xi - y.x.col(j);
+        const double r = dx.norm();
+        const double w = kernel_.value(r);
+        const Vector grad_w = kernel_.gradient_factor(r) * dx;  // grad_{x_i} W(x_i - x_j)
+        if constexpr (Form == CorrectedMomentum::collocation) {
           force.noalias() += volume_[j] * ((stress_[sj] - stress_[si]) * gradient_[si](w, grad_w));
+        } else {
+          // -V_j T_j G_ji with G_ji = (A_j / S_j) grad_{x_j} W(x_j - x_i) - W_ij A_j grad S_j / S_j^2
+          // and grad_{x_j} W(x_j - x_i) = -grad_w.
+          force.noalias() += weighted_stress_[sj] * grad_w + w * weighted_shepard_[sj];
         }
-        dydt.v.col(i) = force / y.rho[i];
       }
+      dydt.v.col(i) = force / y.rho[i];
     }
   }
 
@@ -316,65 +317,6 @@ class CorrectedSph final : public Formulation<Dim> {
   [[nodiscard]] const std::vector<CorrectedGradient<Dim>>& corrected_gradients() const { return gradient_; }
 
  private:
-  /// rho_i dv_i/dt = -sum_j V_j T_j G_ji (30, Bonet and Lok's form) with G_ji = (A_j / S_j)
-  /// grad_{x_j} W(x_j - x_i) - W_ij A_j grad S_j / S_j^2 and grad_{x_j} W(x_j - x_i) = -grad_i W_ij,
-  /// i.e. sum_j [weighted_stress_j grad_i W_ij + W_ij weighted_shepard_j], with the particles of a
-  /// block in SIMD lanes (neighbour/neighbour_tiles.hpp). Unlike the other pair sums, the self
-  /// pair's term is not zero here (W(0) weighted_shepard_i): the padding, which repeats the self
-  /// pair, is masked out of the sum by each lane's neighbour count.
-  void variational_momentum(const ConstStateView<Dim>& y, const NeighbourList& nl, StateView<Dim>& dydt) {
-    constexpr int L = kPairLanes;
-    const long n = y.particles();
-    tiles_.update(nl, n);
-    const double* const x_all = y.x.data();
-    const double* const ws_all = weighted_stress_.data()->data();
-    const double* const wsh_all = weighted_shepard_.data()->data();
-    tiles_.for_each(n, [&](const NeighbourTile<L>& t) {
-      // Local copies: the vectoriser does not analyse loads through the closure's references.
-      const double* __restrict const x = x_all;
-      const double* __restrict const ws = ws_all;    // Dim x Dim column-major per particle
-      const double* __restrict const wsh = wsh_all;  // Dim per particle
-      double xi[Dim][L], force[Dim][L];
-      long count[L];
-#pragma omp simd
-      for (int l = 0; l < L; ++l) {
-        const long i = t.i[l];
-#pragma GCC unroll 3
-        for (int k = 0; k < Dim; ++k) {
-          xi[k][l] = x[Dim * i + k];
-          force[k][l] = 0.0;
-        }
-        count[l] = nl.end(i) - nl.begin(i);
-      }
-      for (int s = 0; s < t.width; ++s) {
-        const ParticleIndex* const js = t.j + s * L;
-#pragma omp simd
-        for (int l = 0; l < L; ++l) {
-          const long j = js[l];
-          double dx[Dim];
-#pragma GCC unroll 3
-          for (int k = 0; k < Dim; ++k) dx[k] = xi[k][l] - x[Dim * j + k];
-          double r2 = dx[0] * dx[0];
-#pragma GCC unroll 3
-          for (int k = 1; k < Dim; ++k) r2 += dx[k] * dx[k];
-          const double r = std::sqrt(r2);
-          // The padding repeats the self pair, whose W(0) weighted_shepard_i is not zero: off.
-          const double w = s < count[l] ? kernel_.value(r) : 0.0;
-          const double gf = kernel_.gradient_factor(r);
-#pragma GCC unroll 3
-          for (int k = 0; k < Dim; ++k) {
-            double f = w * wsh[Dim * j + k];
-#pragma GCC unroll 3
-            for (int c = 0; c < Dim; ++c) f += ws[Dim * Dim * j + Dim * c + k] * (gf * dx[c]);
-            force[k][l] += f;
-          }
-        }
-      }
-      for (int l = 0; l < t.lanes; ++l)
-        for (int k = 0; k < Dim; ++k) dydt.v(k, t.first + l) = force[k][l] / y.rho[t.first + l];
-    });
-  }
-
   const SphModel<Dim>& model_;
   double mu_;
   Kernel kernel_;
@@ -387,7 +329,6 @@ class CorrectedSph final : public Formulation<Dim> {
   std::vector<Vector> weighted_shepard_;
   CorrectionCounters counters_;
   DensityDiffusionTerm<Dim, Diffusion> diffusion_;
-  TiledNeighbourList<kPairLanes> tiles_;  // of the last evaluation's list (variational form)
 };
 
 /// Corrected SPH's registry entry (registry.hpp).
