@@ -151,16 +151,14 @@ class StandardSph final : public Formulation<Dim> {
       // pass (GCC vectorises only innermost loops here).
       double xi[Dim][L], vi[Dim][L], ui[Dim][L], acc[Dim][L], div[L], pri[L], rhoi[L];
       [[maybe_unused]] double ci[L];
+      load_lanes<Dim>(t, x, xi);
+      load_lanes<Dim>(t, v, vi);
+      load_lanes<Dim>(t, ut, ui);
 #pragma omp simd
       for (int l = 0; l < L; ++l) {
         const long i = t.i[l];
 #pragma GCC unroll 3
-        for (int k = 0; k < Dim; ++k) {
-          xi[k][l] = x[Dim * i + k];
-          vi[k][l] = v[Dim * i + k];
-          ui[k][l] = ut[Dim * i + k];
-          acc[k][l] = 0.0;
-        }
+        for (int k = 0; k < Dim; ++k) acc[k][l] = 0.0;
         div[l] = 0.0;  // sum_j V_j (u_i - u_j) . grad_i W_ij
         pri[l] = pr[i];
         rhoi[l] = rho[i];

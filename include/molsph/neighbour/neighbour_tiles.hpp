@@ -16,7 +16,7 @@
 // tiled once, and every pass of an evaluation (XSPH, then the main pass) shares one tiling. The
 // arrays only grow: no allocation once the longest list has been seen. A particle order in space
 // (scene/particle_order.hpp) keeps the neighbour counts of consecutive particles alike, hence the
-// padding small; padding() reports it.
+// padding small.
 #pragma once
 
 #include <algorithm>
@@ -38,6 +38,17 @@ struct NeighbourTile {
   ParticleIndex i[Lanes] = {};       // each lane's particle
   const ParticleIndex* j = nullptr;  // j[s * Lanes + l], s < width
 };
+
+/// lanes[k][l] = a(k, i_l): each lane's particle's Dim values of a particle-major array (the
+/// state's x or v), which a tiled loop holds for particle i while it runs over the neighbours.
+template <int Dim, int Lanes>
+inline void load_lanes(const NeighbourTile<Lanes>& t, const double* __restrict a, double (&lanes)[Dim][Lanes]) {
+#pragma omp simd
+  for (int l = 0; l < Lanes; ++l) {
+#pragma GCC unroll 3
+    for (int k = 0; k < Dim; ++k) lanes[k][l] = a[Dim * t.i[l] + k];
+  }
+}
 
 template <int Lanes = kPairLanes>
 class TiledNeighbourList {
@@ -94,18 +105,8 @@ class TiledNeighbourList {
     }
   }
 
-  [[nodiscard]] long particles() const { return particles_; }
   /// Tilings done so far (updates that did not find the tiles current).
   [[nodiscard]] long tilings() const { return tilings_; }
-  /// Padded entries over listed ones, minus one: the lanes' idle fraction of the tiled loops.
-  [[nodiscard]] double padding(const NeighbourList& nl) const {
-    const long listed = particles_ > 0 ? nl.end(particles_ - 1) : 0;
-    return listed > 0 ? static_cast<double>(j_.size()) / static_cast<double>(listed) - 1.0 : 0.0;
-  }
-  /// Bytes held (the benchmark's memory accounting).
-  [[nodiscard]] std::size_t bytes() const {
-    return j_.capacity() * sizeof(ParticleIndex) + width_.capacity() * sizeof(int) + offset_.capacity() * sizeof(long);
-  }
 
  private:
   std::uint64_t generation_ = 0;

@@ -70,16 +70,13 @@ class XsphMonaghan1989 {
       const double* __restrict const mass = m_all;
       // Lane-major registers; the loop over the lanes is the vector loop, one neighbour a pass.
       double xi[Dim][L], vi[Dim][L], rhoi[L], sums[Dim][L];
+      load_lanes<Dim>(t, x, xi);
+      load_lanes<Dim>(t, v, vi);
 #pragma omp simd
       for (int l = 0; l < L; ++l) {
-        const long i = t.i[l];
 #pragma GCC unroll 3
-        for (int k = 0; k < Dim; ++k) {
-          xi[k][l] = x[Dim * i + k];
-          vi[k][l] = v[Dim * i + k];
-          sums[k][l] = 0.0;
-        }
-        rhoi[l] = rho[i];
+        for (int k = 0; k < Dim; ++k) sums[k][l] = 0.0;
+        rhoi[l] = rho[t.i[l]];
       }
       for (int s = 0; s < t.width; ++s) {
         const ParticleIndex* const js = t.j + s * L;
