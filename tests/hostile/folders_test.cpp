@@ -32,7 +32,7 @@ BOOST_AUTO_TEST_SUITE(hostile_folders)
 // Row 6: a second run into a folder in use is refused naming the PID; the first run is unharmed.
 BOOST_AUTO_TEST_CASE(a_folder_in_use_is_refused) {
   const fs::path cc = scratch("lock") / "cc";
-  // ~1.5 s uninterrupted (~12 s under ASan, long_run_t_end): the second run and the resume come
+  // ~2.5 s uninterrupted (~11 s under ASan, long_run_t_end): the second run and the resume come
   // while it is well under way.
   const pid_t first = spawn({"run", "elliptical-drop", "--vtk", "off", "--dt", "1e-6", "--t-end", long_run_t_end(),
                              "--checkpoint-every", "1e-3", "--quiet", "--output", cc.string()});
@@ -96,7 +96,7 @@ BOOST_AUTO_TEST_CASE(stale_locks_are_taken_over_and_live_temporaries_kept) {
 BOOST_AUTO_TEST_CASE(simultaneous_runs_into_one_folder) {
   const fs::path d = scratch("simultaneous") / "d";
   std::vector<pid_t> pids;
-  for (int k = 0; k < 3; ++k)  // ~1.5 s a run: all three reach the lock long before one ends
+  for (int k = 0; k < 3; ++k)  // ~2.5 s a run: all three reach the lock long before one ends
     pids.push_back(spawn({"run", "elliptical-drop", "--dt", "1e-6", "--t-end", long_run_t_end(), "--vtk", "off", "--quiet",
                           "--output", d.string()}));
   int ok = 0, refused = 0;

@@ -63,10 +63,12 @@ inline double time_scale() {
 }
 
 /// --t-end of a drop run at --dt 1e-6 that must last a while (a folder held, a signal mid-run):
-/// the scene's 0.008 s in a release build (8000 steps, ~1.5 s), 0.0012 s under AddressSanitizer
-/// (1200 steps, ~12 s: a step there costs ~10 ms against ~0.5 ms, measured 2026-12-17; 8000 steps
-/// took 80 s of CPU a run, most of hostile_folders' 226 s).
-inline std::string long_run_t_end() { return fmt::format("{:g}", 0.008 * std::min(1.0, 1.5 / time_scale())); }
+/// the scene's 0.008 s in a release build (8000 steps, ~2.5 s), 0.004 s under AddressSanitizer
+/// (4000 steps, ~11 s). Measured 2026-12-18, after the vectorised pair loops: a step costs ~2.8 ms
+/// under ASan against ~0.3 ms in release; the 1200 steps used before (~12 s at 10 ms a step,
+/// 2026-12-17) took 3.4 s and ended before hostile_signals' SIGHUP at 4 s. 8000 steps under ASan
+/// would cost ~22 s of CPU a run.
+inline std::string long_run_t_end() { return fmt::format("{:g}", 0.008 * std::min(1.0, 5.0 / time_scale())); }
 
 struct Outcome {
   int status = -1;     // the exit status as a shell reports it: 128 + N after signal N

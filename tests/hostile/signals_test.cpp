@@ -84,7 +84,7 @@ BOOST_AUTO_TEST_CASE(early_signals_leave_nothing_or_an_interrupted_run) {
 // Row 15: SIGHUP (a closed terminal) is handled like SIGTERM: 129, interrupted, resumable.
 BOOST_AUTO_TEST_CASE(sighup_is_handled_like_sigterm) {
   const fs::path out = scratch("hup") / "w";
-  // 0.4 s: past the start-up, before the end (the run takes ~1.5 s at --dt 1e-6; 4 s of ~12 s
+  // 0.4 s: past the start-up, before the end (the run takes ~2.5 s at --dt 1e-6; 4 s of ~11 s
   // under ASan, long_run_t_end).
   const int status = signal_after({"run", "elliptical-drop", "--dt", "1e-6", "--t-end", long_run_t_end(), "--vtk",
                                    "off", "--quiet", "--output", out.string()},
