@@ -5,6 +5,7 @@
 #include "molsph/core/error.hpp"
 #include "molsph/scene/dam_break.hpp"
 #include "molsph/scene/elliptical_drop.hpp"
+#include "molsph/scene/ellipsoidal_drop.hpp"
 #include "molsph/scene/hydrostatic_column.hpp"
 #include "molsph/scene/scene.hpp"
 
@@ -19,6 +20,7 @@ std::vector<std::unique_ptr<Scene>>& registry() {
     l.push_back(std::make_unique<DamBreakScene>(false));
     l.push_back(std::make_unique<DamBreakScene>(true));
     l.push_back(std::make_unique<HydrostaticColumnScene>());
+    l.push_back(std::make_unique<EllipsoidalDrop>());
     return l;
   }();
   return list;

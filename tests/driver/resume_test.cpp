@@ -66,7 +66,15 @@ const Case kFixedStep[] = {
      nullptr, "dummy"},
     {"dam_break_dummy_walls_corrected", "dam-break", "modified-euler", StepControl::Mode::cfl, 0.3, false,
      "corrected", false, nullptr, "dummy"},
+    // 3-D (issue 14): the ellipsoidal drop, its x,y,z state, VTK with three components, and its
+    // diagnostics' running state (the exact solution's six variables) through a checkpoint.
+    {"ellipsoidal_drop_3d_vtk", "ellipsoidal-drop", "modified-euler", StepControl::Mode::cfl, 0.3, false, "standard", true},
+    {"ellipsoidal_drop_3d_corrected", "ellipsoidal-drop", "modified-euler", StepControl::Mode::cfl, 0.15, false,
+     "corrected"},
+    {"ellipsoidal_drop_3d_rk4", "ellipsoidal-drop", "rk4", StepControl::Mode::fixed, 1e-5, true},
 };
+
+bool is_drop(const Case& c) { return std::string(c.scene).ends_with("-drop"); }
 
 RunOptions options(const Case& c, const fs::path& dir) {
   RunOptions o;
@@ -76,14 +84,14 @@ RunOptions options(const Case& c, const fs::path& dir) {
   o.step.mode = c.mode;
   if (c.mode == StepControl::Mode::fixed) o.step.dt = c.value;
   else o.step.cfl = c.value;
-  if (std::string(c.scene) == "elliptical-drop") {
+  if (is_drop(c)) {
     o.assignments = {"particles=300"};
   } else {
     o.assignments = {"dx=0.1", std::string("walls=") + c.walls};
     o.t_end = 0.4;
   }
   // 20 outputs, not the default 100: a run's time here is mostly the fsync of each output.
-  o.output_every = (std::string(c.scene) == "elliptical-drop" ? 0.008 : 0.4) / 20.0;
+  o.output_every = (is_drop(c) ? 0.008 : 0.4) / 20.0;
   o.vtk = c.vtk;
   if (c.probes) {
     std::stringstream list(c.probes);
@@ -139,7 +147,7 @@ BOOST_DATA_TEST_CASE(fixed_step_resume_is_bit_identical, bdata::make(kFixedStep)
                  r = fresh_dir(std::string("resume_c_") + c.name);
   BOOST_REQUIRE(run_simulation(options(c, a)).status == "ok");
   RunOptions ob = options(c, b);
-  const double t_end = std::string(c.scene) == "elliptical-drop" ? 0.008 : 0.4;
+  const double t_end = is_drop(c) ? 0.008 : 0.4;
   ob.checkpoint_every = 0.55 * t_end;  // one checkpoint, in the middle of an output interval
   BOOST_REQUIRE(run_simulation(ob).status == "ok");
   BOOST_REQUIRE(fs::exists(b / "checkpoint"));
@@ -172,7 +180,8 @@ BOOST_DATA_TEST_CASE(fixed_step_resume_is_bit_identical, bdata::make(kFixedStep)
     const std::string ja = read_file(a / "summary.json"), jd = read_file(d / "summary.json");
     for (const char* key : {"t_reached", "steps", "max_a_error", "max_b_error", "max_ab_error", "max_a_extent_error",
                             "max_ab_extent_error", "a_error", "max_runup", "max_penetrated", "max_escaped",
-                            "max_energy_rate", "front", "largest_energy_rise", "smallest_step_ratio"})
+                            "max_energy_rate", "front", "largest_energy_rise", "smallest_step_ratio", "max_axes_error",
+                            "max_abc_error", "max_axes_extent_error", "max_abc_extent_error", "c_error"})
       BOOST_TEST(json_value(ja, key) == json_value(jd, key), d << " " << key);
     if (c.vtk) {
       BOOST_TEST(read_file(a / "particles.pvd") == read_file(d / "particles.pvd"));
