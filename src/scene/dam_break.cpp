@@ -370,8 +370,9 @@ void DamBreakScene::declare_parameters(ParameterSet& p) const {
   set_viscosity_defaults(p);
 }
 
-void DamBreakScene::declare_water_and_wall_parameters(ParameterSet& p) {
-  p.declare_real("gravity", kDefaultGravity, 0.0, 1.0e3, "gravitational acceleration g, m/s^2 (along -y)",
+void DamBreakScene::declare_water_and_wall_parameters(ParameterSet& p, char vertical) {
+  p.declare_real("gravity", kDefaultGravity, 0.0, 1.0e3,
+                 fmt::format("gravitational acceleration g, m/s^2 (along -{})", vertical),
                  ParameterSet::Bounds::open_min);
   p.declare_real("rho0", 1000.0, 1.0e-3, 1.0e5, "reference density, kg/m^3");
   p.declare_real("gamma", 7.0, 1.0, 10.0, "Tait exponent gamma");

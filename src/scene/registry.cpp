@@ -4,6 +4,7 @@
 
 #include "molsph/core/error.hpp"
 #include "molsph/scene/dam_break.hpp"
+#include "molsph/scene/dam_break_3d.hpp"
 #include "molsph/scene/elliptical_drop.hpp"
 #include "molsph/scene/ellipsoidal_drop.hpp"
 #include "molsph/scene/hydrostatic_column.hpp"
@@ -21,6 +22,7 @@ std::vector<std::unique_ptr<Scene>>& registry() {
     l.push_back(std::make_unique<DamBreakScene>(true));
     l.push_back(std::make_unique<HydrostaticColumnScene>());
     l.push_back(std::make_unique<EllipsoidalDrop>());
+    l.push_back(std::make_unique<DamBreak3dScene>());
     return l;
   }();
   return list;

@@ -163,11 +163,11 @@ class DamBreakScene : public SceneOf<2> {
   /// (scene/hydrostatic_column.hpp) builds the same tank with its own keys.
   [[nodiscard]] virtual DamBreakGeometry geometry(const ParameterSet& p) const;
 
- protected:
   /// The keys of the water and the walls that build() reads besides the geometry's (gravity,
   /// the equation of state, h, the Lennard-Jones walls, wall_failure), and the viscosity defaults
-  /// of these scenes: shared with the hydrostatic column, whose build is this one's.
-  static void declare_water_and_wall_parameters(ParameterSet& p);
+  /// of these scenes: shared with the hydrostatic column, whose build is this one's, and the 3-D
+  /// dam break (scene/dam_break_3d.hpp), whose gravity is along -`vertical`.
+  static void declare_water_and_wall_parameters(ParameterSet& p, char vertical = 'y');
   static void set_viscosity_defaults(ParameterSet& p);
   /// The reach r0 the tank's containment lines are placed with: lj_r0 (0: dx) for Lennard-Jones
   /// walls, dx for dummy walls. Refuses (InputError) lj_D or lj_r0 other than 0 (auto) for dummy
