@@ -6,6 +6,8 @@ A0 = 100 1/s, Tait gamma = 7, B = 2.857e8 Pa, rho0 = 1000 kg/m^3, density from t
 cubic spline, h = 1.5 dx on a cubic lattice, t_end = 0.008 s), the paper's modified Euler at each
 formulation's default step rule, for standard, corrected and standard-corrected SPH, at target
 counts 4000, 13500 and 32000 (lattice spacing dx about 0.10, 0.067, 0.05; --quick: 500, 1000, 2000).
+Full mode repeats the sweep with h = 2 dx: on this flow the lattice stretches to 1.9 dx along z,
+where h = 1.5 dx leaves one neighbour each way (paper/ellipsoidal_drop.md).
 
 Writes, under OUT (default out/):
   runs.csv        one row per run: the largest error over the run and the one at t_end of the
@@ -34,34 +36,37 @@ import molsphexp as mx  # noqa: E402
 
 FULL_N, QUICK_N = [4000, 13500, 32000], [500, 1000, 2000]
 FORMULATIONS = ["standard", "corrected", "standard-corrected"]
+FULL_H, QUICK_H = [1.5, 2.0], [1.5]  # h_factor; 1.5 is the scene's default (not passed, so runs are reused)
 OUTPUT_EVERY = 8e-5  # 100 outputs to t_end: the largest error over the run is a maximum over these
 T_END = 0.008
 
 SUMMARY_KEYS = ["particles", "h", "t_reached", "axes_error", "max_axes_error", "axes_extent_error",
                 "max_axes_extent_error", "abc_error", "max_abc_error", "abc_extent_error", "max_abc_extent_error",
                 "a_error", "c_error", "steps", "rhs_evaluations", "wall_seconds", "integration_seconds", "layout"]
-RUN_COLUMNS = ["label", "formulation", "target_particles", "dx", "status", "message", *SUMMARY_KEYS, "defect"]
-SERIES_COLUMNS = ["label", "formulation", "particles", "t", "a", "a_exact", "c", "c_exact", "axes_error",
+RUN_COLUMNS = ["label", "formulation", "h_factor", "target_particles", "dx", "status", "message", *SUMMARY_KEYS, "defect"]
+SERIES_COLUMNS = ["label", "formulation", "h_factor", "particles", "t", "a", "a_exact", "c", "c_exact", "axes_error",
                   "axes_extent_error"]
 
 
-def one(form, n, out, crashes, logs):
-    label = f"{form}_N{n}"
+def one(form, n, hf, out, crashes, logs):
+    label = f"{form}_N{n}" + ("" if hf == 1.5 else f"_h{hf:g}")
     d = out / "runs" / label
     args = ["--formulation", form, "--set", f"particles={n}", "--output-every", repr(OUTPUT_EVERY),
             "--t-end", repr(T_END)]
-    res = mx.run("ellipsoidal-drop", d, args, crashes, timeout=7200)
+    if hf != 1.5:
+        args += ["--set", f"h_factor={hf:g}"]
+    res = mx.run("ellipsoidal-drop", d, args, crashes, timeout=7200, reuse=True)
     s = res["summary"]
     prov = mx.provenance(res)
     particles = s.get("particles", float("nan"))
     dx = (4.0 * math.pi / 3.0 / particles) ** (1.0 / 3.0) if particles == particles else float("nan")
-    logs["runs"].add({"label": label, "formulation": form, "target_particles": n, "dx": dx,
+    logs["runs"].add({"label": label, "formulation": form, "h_factor": hf, "target_particles": n, "dx": dx,
                       "status": res["status"], "message": res["message"], "defect": res["defect"],
                       **{k: s.get(k, "") for k in SUMMARY_KEYS}, **prov})
     ser = mx.read_series(d)
     if "t" in ser:
         for k in range(len(ser["t"])):
-            logs["series"].add({"label": label, "formulation": form, "particles": particles,
+            logs["series"].add({"label": label, "formulation": form, "h_factor": hf, "particles": particles,
                                 **{c: float(ser[c][k]) for c in ["t", "a", "a_exact", "c", "c_exact", "axes_error",
                                                                  "axes_extent_error"]}, **prov})
     (d / "final.csv").unlink(missing_ok=True)
@@ -84,9 +89,10 @@ def main():
     crashes = mx.Crashes(out / "crashes.txt")
     logs = {"runs": mx.CsvLog(out / "runs.csv", RUN_COLUMNS),
             "series": mx.CsvLog(out / "timeseries.csv", SERIES_COLUMNS)}
-    for n in QUICK_N if a.quick else FULL_N:
-        for form in FORMULATIONS:
-            one(form, n, out, crashes, logs)
+    for hf in QUICK_H if a.quick else FULL_H:
+        for n in QUICK_N if a.quick else FULL_N:
+            for form in FORMULATIONS:
+                one(form, n, hf, out, crashes, logs)
     return 3 if crashes.count else 0
 
 

@@ -3,8 +3,10 @@
 // run over every kernel of the registry (kernel/registry.hpp), so a new kernel needs no edit here.
 #include <boost/test/unit_test.hpp>
 
+#include <Eigen/Core>
 #include <cmath>
 #include <tuple>
+#include <utility>
 
 #include "molsph/kernel/registry.hpp"
 
@@ -17,6 +19,8 @@ std::tuple<K<Dim>...> instantiate(KernelList<K...>);
 
 using Kernels2 = decltype(instantiate<2>(Kernels{}));
 using Kernels3 = decltype(instantiate<3>(Kernels{}));
+// Both dimensions: the properties below hold for each kernel's 2-D and 3-D normalisation.
+using KernelsBoth = decltype(std::tuple_cat(std::declval<Kernels2>(), std::declval<Kernels3>()));
 
 BOOST_AUTO_TEST_SUITE(kernels)
 
@@ -51,7 +55,7 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(normalised_in_3d, K, Kernels3) {
   BOOST_TEST(sum == 1.0, boost::test_tools::tolerance(1e-6));
 }
 
-BOOST_AUTO_TEST_CASE_TEMPLATE(compact_support_and_positivity, K, Kernels2) {
+BOOST_AUTO_TEST_CASE_TEMPLATE(compact_support_and_positivity, K, KernelsBoth) {
   const double h = 0.5;
   const K kernel(h);
   BOOST_TEST(kernel.support_radius() == 2.0 * h);
@@ -68,7 +72,7 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(compact_support_and_positivity, K, Kernels2) {
 
 // gradient_factor(r) * r must be dW/dr: compared with a central difference of step 1e-6 h,
 // whose truncation error is O(1e-12) relative; round-off ~1e-10 relative dominates -> 1e-7.
-BOOST_AUTO_TEST_CASE_TEMPLATE(gradient_matches_finite_difference, K, Kernels2) {
+BOOST_AUTO_TEST_CASE_TEMPLATE(gradient_matches_finite_difference, K, KernelsBoth) {
   const double h = 0.3;
   const K kernel(h);
   for (double q : {0.1, 0.5, 0.9, 1.1, 1.5, 1.9}) {
@@ -79,29 +83,42 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(gradient_matches_finite_difference, K, Kernels2) {
 }
 
 // Sum over a full lattice neighbourhood of grad W(x_i - x_j): exactly antisymmetric pairs, so
-// the sum cancels to round-off (|terms| ~ 1/h^3, 25-50 terms: 1e-12 absolute is generous).
-BOOST_AUTO_TEST_CASE_TEMPLATE(gradient_sums_to_zero_on_a_lattice, K, Kernels2) {
+// the sum cancels to round-off (|terms| ~ 1/h^(d+1), up to ~50 terms in 2-D and ~400 in 3-D:
+// 1e-12 absolute is generous for the 1/h^3 ~ 500 of 2-D, 1e-10 for the 1/h^4 ~ 3.5e3 of 3-D).
+BOOST_AUTO_TEST_CASE_TEMPLATE(gradient_sums_to_zero_on_a_lattice, K, KernelsBoth) {
+  constexpr int dim = K::dim;
   const double dx = 0.1, h = 1.3 * dx;
   const K kernel(h);
-  double gx = 0.0, gy = 0.0;
-  for (int i = -5; i <= 5; ++i)
-    for (int j = -5; j <= 5; ++j) {
-      const double x = -i * dx, y = -j * dx;  // x_0 - x_j with x_0 at the origin
-      const double f = kernel.gradient_factor(std::hypot(x, y));
-      gx += f * x;
-      gy += f * y;
-    }
-  BOOST_TEST(std::abs(gx) < 1e-12);
-  BOOST_TEST(std::abs(gy) < 1e-12);
+  Eigen::Matrix<double, dim, 1> g = Eigen::Matrix<double, dim, 1>::Zero();
+  const int m = 5, side = 2 * m + 1;
+  int sites = 1;
+  for (int d = 0; d < dim; ++d) sites *= side;
+  for (int s = 0; s < sites; ++s) {
+    Eigen::Matrix<double, dim, 1> x;  // x_0 - x_j with x_0 at the origin
+    for (int d = 0, rest = s; d < dim; ++d, rest /= side) x[d] = -(rest % side - m) * dx;
+    g += kernel.gradient_factor(x.norm()) * x;
+  }
+  BOOST_TEST(g.cwiseAbs().maxCoeff() < (dim == 2 ? 1e-12 : 1e-10));
 }
 
-// W(x - y) depends on |x - y| only, so swapping the pair leaves W unchanged and flips grad W.
-BOOST_AUTO_TEST_CASE_TEMPLATE(symmetric_pair, K, Kernels2) {
+// W(x - y) depends on |x - y| only, so swapping the pair leaves W unchanged and flips grad W;
+// in 3-D also any rotation of the separation (here a permutation of its components).
+BOOST_AUTO_TEST_CASE_TEMPLATE(symmetric_pair, K, KernelsBoth) {
+  constexpr int dim = K::dim;
   const K kernel(0.2);
-  const double ax = 0.13, ay = -0.07;
-  const double r = std::hypot(ax, ay);
-  BOOST_TEST(kernel.value(r) == kernel.value(std::hypot(-ax, -ay)));
-  BOOST_TEST(kernel.gradient_factor(r) * ax == -(kernel.gradient_factor(r) * -ax));
+  Eigen::Matrix<double, dim, 1> a;
+  if constexpr (dim == 2) a << 0.13, -0.07;
+  else a << 0.13, -0.07, 0.05;
+  const double r = a.norm();
+  BOOST_TEST(kernel.value(r) == kernel.value((-a).norm()));
+  const Eigen::Matrix<double, dim, 1> ga = kernel.gradient_factor(r) * a, gb = kernel.gradient_factor((-a).norm()) * -a;
+  // -a is exact and |-a| = |a| bit for bit, so gb = -ga; the sum is evaluated with the product
+  // fused (FMA contraction under -march=native), which leaves one rounding of |ga|: 1e-14 |ga|.
+  BOOST_TEST((ga + gb).cwiseAbs().maxCoeff() <= 1e-14 * ga.norm());
+  if constexpr (dim == 3) {
+    const Eigen::Vector3d b(a[2], a[0], a[1]);
+    BOOST_TEST(kernel.value(b.norm()) == kernel.value(r), boost::test_tools::tolerance(1e-15));
+  }
 }
 
 BOOST_AUTO_TEST_SUITE_END()
