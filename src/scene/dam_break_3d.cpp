@@ -405,6 +405,12 @@ void DamBreak3dScene::declare_parameters(ParameterSet& p) const {
   // converge where the flow stretches the lattice, as the dam break's spreading sheet does.
   p.set_default("h_factor", "1.5");
   DamBreakScene::set_viscosity_defaults(p);
+  // Density diffusion (Antuono et al. 2010) for every formulation here, standard SPH included:
+  // this scene is validated on a wall pressure, and standard SPH's pressure at the obstacle
+  // without it swings between -7 and +3.6 rho g H in the 0.1 s after the impact (dx = 0.04,
+  // P1, outputs 0.02 s apart); with it the signal after the impact peak stays within
+  // [-0.7, 2.5] rho g H (paper/spheric2.md). The paper's scenes keep their defaults.
+  if (p.has("density_diffusion")) p.set_default("density_diffusion", "antuono2010");
 }
 
 Spheric2Geometry DamBreak3dScene::geometry(const ParameterSet& p) {

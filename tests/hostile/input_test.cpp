@@ -183,6 +183,32 @@ BOOST_AUTO_TEST_CASE(bad_probes_are_refused) {
   check_folder(d / "x");
 }
 
+// The 3-D scenes (issue 14) take the same battery: out-of-range and non-finite keys, geometry
+// that cannot be built, probes of the wrong dimension and keys of the other wall model are refused
+// in one line with exit 2 before anything is written; water that falls through walls without
+// strength ends the run as unstable (exit 1) naming the particle and the place, outputs kept.
+BOOST_AUTO_TEST_CASE(three_d_scenes_refuse_bad_input) {
+  const fs::path d = scratch("three_d");
+  const std::string out = " --output " + (d / "x").string();
+  refused("run ellipsoidal-drop --set asymmetry=2" + out, "is out of range [-1, 1]", d / "x");
+  refused("run ellipsoidal-drop --set particles=0" + out, "is out of range", d / "x");
+  refused("run ellipsoidal-drop --set v0=nan" + out, "'nan' is not a finite number", d / "x");
+  refused("run ellipsoidal-drop --probe a=0.1,0.2" + out, "the scene is 3-dimensional: give NAME=X,Y,Z", d / "x");
+  refused("run dam-break-3d --set water_length=5" + out, "does not fit the tank", d / "x");
+  refused("run dam-break-3d --set obstacle_x=0.5" + out, "downstream of the water", d / "x");
+  refused("run dam-break-3d --set obstacle_width=2" + out, "must fit the tank", d / "x");
+  refused("run dam-break-3d --set dx=0.3" + out, "fewer than two particles", d / "x");
+  refused("run dam-break-3d --set dx=0" + out, "is out of range (0, ", d / "x");
+  refused("run dam-break-3d --set obstacle=maybe" + out, "maybe", d / "x");
+  refused("run dam-break-3d --set walls=dummy --set lj_D=5" + out, "applies to walls = lennard-jones only", d / "x");
+  refused("run dam-break-3d --probe P1=2.42,0.5" + out, "the scene is 3-dimensional: give NAME=X,Y,Z", d / "x");
+  const Outcome r = cli("run dam-break-3d --set dx=0.1 --set lj_D=1e-9 --t-end 0.5 --quiet" + out, 60.0);  // ~1 s
+  BOOST_TEST(r.status == 1, r.output);
+  BOOST_TEST(r.output.find("passed through a wall") != std::string::npos, r.output);
+  BOOST_TEST(summary_status(d / "x") == "unstable");
+  check_folder(d / "x");
+}
+
 // Row 3 (threads): more threads than the hardware runs are capped with a note, 1025 refused.
 BOOST_AUTO_TEST_CASE(threads_above_the_hardware_are_capped) {
   const fs::path d = scratch("threads");

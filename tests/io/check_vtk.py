@@ -6,7 +6,8 @@ and checks it against the run's final.csv and summary.json. Run with /usr/bin/py
 Checks: the .pvd collection lists EXPECTED_OUTPUTS files with increasing times; each .vtp parses
 without a VTK error, has one vertex per point, fluid + boundary points in the right numbers,
 kind 0 for the fluid and 1 for the boundary, finite arrays, and its TimeValue matches the .pvd;
-the last file's fluid positions, velocities, densities and pressures equal final.csv (written
+the last file's fluid positions, velocities (three components in 3-D, z = 0 in 2-D), densities
+and pressures equal final.csv (written
 with 17 significant digits, so exactly equal doubles), boundary velocity 0 and pressure 0.
 Prints one line of counts; exits non-zero with a message on the first failure.
 """
@@ -94,13 +95,17 @@ def main():
     rows = list(csv.DictReader(open(os.path.join(run, "final.csv"))))
     if len(rows) != fluid:
         fail(f"final.csv has {len(rows)} rows, expected {fluid}")
+    three_d = "z" in rows[0]  # a 3-D run's final.csv has z and vz; a 2-D run's points lie in z = 0
     for r in rows:
         i = int(r["id"])
         got = (pts[i, 0], pts[i, 1], vel[i, 0], vel[i, 1], rho[i], p[i], ids[i])
         want = (float(r["x"]), float(r["y"]), float(r["vx"]), float(r["vy"]), float(r["rho"]), float(r["p"]), i)
         if got != want:
             fail(f"fluid particle {i}: vtp {got} != final.csv {want}")
-        if pts[i, 2] != 0.0 or vel[i, 2] != 0.0:
+        if three_d:
+            if (pts[i, 2], vel[i, 2]) != (float(r["z"]), float(r["vz"])):
+                fail(f"fluid particle {i}: vtp z, vz {(pts[i, 2], vel[i, 2])} != final.csv {(r['z'], r['vz'])}")
+        elif pts[i, 2] != 0.0 or vel[i, 2] != 0.0:
             fail(f"fluid particle {i}: non-zero z")
     if boundary and ((vel[fluid:] != 0.0).any() or (p[fluid:] != 0.0).any()):
         fail("boundary particles must have zero velocity and pressure")

@@ -60,14 +60,16 @@ BOOST_AUTO_TEST_CASE(vtk_can_be_imported) {
 }
 
 // A dam break (fluid + boundary particles) and the drop (fluid only), 6 outputs each, all read
-// back by VTK; a run with --vtk off writes no ParaView file at all.
+// back by VTK, and the same in 3-D (the ellipsoidal drop; SPHERIC test 2 with its tank and
+// obstacle): three components each; a run with --vtk off writes no ParaView file at all.
 BOOST_AUTO_TEST_CASE(files_read_back_through_vtk) {
-  for (const std::string scene : {"dam-break", "dam-break-slope", "elliptical-drop"}) {
+  for (const std::string scene : {"dam-break", "dam-break-slope", "elliptical-drop", "ellipsoidal-drop", "dam-break-3d"}) {
+    const bool drop = scene.ends_with("-drop");
     RunOptions o;
     o.scene = scene;
-    if (scene != "elliptical-drop") o.assignments = {"dx=0.1"};
+    if (!drop) o.assignments = {"dx=0.1"};
     else o.assignments = {"particles=200"};
-    o.t_end = scene == "elliptical-drop" ? 0.001 : 0.1;
+    o.t_end = drop ? 0.001 : 0.1;
     o.output_every = *o.t_end / 5.0;
     o.quiet = true;
     o.output = fresh_dir(scene);
