@@ -4,7 +4,8 @@
 # 1e6 with its log-log slope, the effect of the particle numbering, bytes per particle) for the
 # drop and the dam break, every formulation, both neighbour searches; writes the CSVs and the
 # log into out/ and plots out/scaling.png, out/order.png. --quick (CI): N up to 1.6e4, under a
-# minute. The full run takes about 10 minutes on 2 cores.
+# minute; then three_d.py (3-D: the ellipsoidal drop from 1e4 to 1e6 particles and SPHERIC test 2
+# at dx 0.04-0.01, out/three_d.csv). The full run takes about 15 minutes on 2 cores.
 #   experiments/09_scaling/run.sh [--quick]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -26,3 +27,6 @@ mkdir -p "$out"
 } > "$out/benchmark.log"
 "$bench" --out "$out" "${mode[@]}" 2>&1 | tee -a "$out/benchmark.log"
 /usr/bin/python3 "$here/plot.py" --out "$out"
+# 3-D (issue 14): pairs per second, cost per step against N, bytes per particle, through molsph.
+MOLSPH=${MOLSPH:-$root/build/release/molsph} /usr/bin/python3 "$here/three_d.py" --out "$out" "${mode[@]}" 2>&1 |
+  tee "$out/three_d.log"

@@ -3,8 +3,8 @@
 # resolutions against its exact solution (sweep.py), then the table, the measured convergence
 # rates and the figure (plot.py). paper/ellipsoidal_drop.md reports the full run.
 #   experiments/12_ellipsoidal_drop/run.sh [--quick]
-# Full: about 20 minutes on one core (4000, 13500 and 32000 particles); --quick (CI): 500, 1000
-# and 2000 particles, under a minute. Outputs go to out/ (gitignored), or to $OUT. The binary is
+# Full: about 80 minutes on one core (4000, 13500 and 32000 particles, h = 1.5 and 2 dx); --quick
+# (CI): 300, 600 and 1000 particles at h = 1.5 dx, about 15 seconds. Outputs go to out/ (gitignored), or to $OUT. The binary is
 # build/release/molsph unless $MOLSPH names another.
 # Exit status: 0, 3 when a run crashed (see out/crashes.txt), 2 without a binary.
 exec bash "$(dirname "$0")/../lib/run_sweep.sh" "$(dirname "$0")" "$@"

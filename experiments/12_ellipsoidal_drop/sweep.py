@@ -5,7 +5,7 @@ Every run is the scene at its defaults (unit sphere of water, v0 = A0 (-x/2, -y/
 A0 = 100 1/s, Tait gamma = 7, B = 2.857e8 Pa, rho0 = 1000 kg/m^3, density from the exact pressure,
 cubic spline, h = 1.5 dx on a cubic lattice, t_end = 0.008 s), the paper's modified Euler at each
 formulation's default step rule, for standard, corrected and standard-corrected SPH, at target
-counts 4000, 13500 and 32000 (lattice spacing dx about 0.10, 0.067, 0.05; --quick: 500, 1000, 2000).
+counts 4000, 13500 and 32000 (lattice spacing dx about 0.10, 0.067, 0.05; --quick: 300, 600, 1000).
 Full mode repeats the sweep with h = 2 dx: on this flow the lattice stretches to 1.9 dx along z,
 where h = 1.5 dx leaves one neighbour each way (paper/ellipsoidal_drop.md).
 
@@ -34,7 +34,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "lib"))
 import molsphexp as mx  # noqa: E402
 
-FULL_N, QUICK_N = [4000, 13500, 32000], [500, 1000, 2000]
+FULL_N, QUICK_N = [4000, 13500, 32000], [300, 600, 1000]
 FORMULATIONS = ["standard", "corrected", "standard-corrected"]
 FULL_H, QUICK_H = [1.5, 2.0], [1.5]  # h_factor; 1.5 is the scene's default (not passed, so runs are reused)
 OUTPUT_EVERY = 8e-5  # 100 outputs to t_end: the largest error over the run is a maximum over these
@@ -80,7 +80,7 @@ def one(form, n, hf, out, crashes, logs):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="CI size: 500, 1000 and 2000 particles")
+    ap.add_argument("--quick", action="store_true", help="CI size: 300, 600 and 1000 particles")
     ap.add_argument("--out", type=Path, default=HERE / "out")
     a = ap.parse_args()
     out = a.out

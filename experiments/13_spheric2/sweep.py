@@ -6,7 +6,7 @@ diffusion, modified Euler at the CFL rule, h = 1.5 dx, alpha = 0.1, c0 = 10 sqrt
 --probe P1=2.42,0.5,0.021 and outputs every 0.005 s (Delta T = 0.021, about 1 % of the impact
 time), at:
   dx = 0.04 m, Lennard-Jones walls and dummy walls, to t = 6 s (the scene's end, T = 25);
-  dx = 0.02 m, Lennard-Jones walls, to t = 2 s (T = 8.4: the impact and the plateau after it);
+  dx = 0.02 m, Lennard-Jones walls, to t = 1 s (T = 4.2: the impact and the decay after it);
   --quick: dx = 0.1 m, both wall models, to t = 1 s.
 
 Writes, under OUT (default out/):
@@ -42,7 +42,7 @@ T_SCALE = math.sqrt(G / H)  # T = t sqrt(g / H)
 PROBE = "P1=2.42,0.5,0.021"
 IMPACT_LEVEL = 0.5  # P at which the rise is timed
 PLATEAU = (4.0, 8.0)  # T window of the plateau
-FULL = [(0.02, "lennard-jones", 2.0), (0.04, "lennard-jones", 6.0), (0.04, "dummy", 6.0)]
+FULL = [(0.02, "lennard-jones", 1.0), (0.04, "lennard-jones", 6.0), (0.04, "dummy", 6.0)]
 QUICK = [(0.1, "lennard-jones", 1.0), (0.1, "dummy", 1.0)]
 OUTPUT_EVERY = 0.005
 

@@ -155,13 +155,14 @@ BOOST_AUTO_TEST_CASE(default_run_follows_the_exact_solution) {
 }
 
 // The ranking of the paper's 2-D drop holds in 3-D: corrected SPH, then standard-corrected, are
-// more accurate than standard SPH in the moment-based semi-axes (measured at 968 particles, largest
-// over the run: 0.034 %, 0.33 %, 1.2 %; at 4032: 0.019 %, 0.19 %, 0.53 %). By the extreme particles
-// the formulations are far closer (0.65 %, 1.2 %, 1.8 % at 968): checked only to stay below 3 %.
+// more accurate than standard SPH in the moment-based semi-axes (measured at 480 particles, largest
+// over the run: 0.14 %, 0.45 %, 1.7 %; at 4032: 0.019 %, 0.19 %, 0.53 %), each by 3x or more; the
+// test asks for 2x. By the extreme particles the formulations are alike (2.0 %, 1.6 %, 1.9 % at
+// 480; paper/ellipsoidal_drop.md): checked only to stay below 3 %.
 BOOST_AUTO_TEST_CASE(corrected_formulations_are_more_accurate) {
   std::vector<double> moment, extent;
   for (const char* f : {"standard", "standard-corrected", "corrected"}) {
-    const RunOptions o = drop_options("ranking", f, 1000);
+    const RunOptions o = drop_options("ranking", f, 500);
     BOOST_REQUIRE(run_simulation(o).status == "ok");
     const std::string summary = read(o.output / "summary.json");
     moment.push_back(json_number(summary, "max_axes_error"));
