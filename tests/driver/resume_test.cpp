@@ -72,6 +72,8 @@ const Case kFixedStep[] = {
     {"ellipsoidal_drop_3d_corrected", "ellipsoidal-drop", "modified-euler", StepControl::Mode::cfl, 0.15, false,
      "corrected"},
     {"ellipsoidal_drop_3d_rk4", "ellipsoidal-drop", "rk4", StepControl::Mode::fixed, 1e-5, true},
+    {"dam_break_3d_dummy_walls_probe", "dam-break-3d", "modified-euler", StepControl::Mode::cfl, 0.3, false, "standard",
+     false, "floor=0.5,0.5,0.05;top=2.42,0.5,0.021", "dummy"},
 };
 
 bool is_drop(const Case& c) { return std::string(c.scene).ends_with("-drop"); }
