@@ -22,7 +22,6 @@ usage: /usr/bin/python3 sweep.py [--quick] [--out DIR]
 """
 from __future__ import annotations
 
-import argparse
 import math
 import sys
 import time
@@ -79,14 +78,7 @@ def one(form, n, hf, out, crashes, logs):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="CI size: 300, 600 and 1000 particles")
-    ap.add_argument("--out", type=Path, default=HERE / "out")
-    a = ap.parse_args()
-    out = a.out
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "crashes.txt").unlink(missing_ok=True)
-    crashes = mx.Crashes(out / "crashes.txt")
+    a, out, crashes = mx.sweep_start(__doc__, "CI size: 300, 600 and 1000 particles", HERE / "out")
     logs = {"runs": mx.CsvLog(out / "runs.csv", RUN_COLUMNS),
             "series": mx.CsvLog(out / "timeseries.csv", SERIES_COLUMNS)}
     for hf in QUICK_H if a.quick else FULL_H:

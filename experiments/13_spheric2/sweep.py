@@ -24,7 +24,6 @@ usage: /usr/bin/python3 sweep.py [--quick] [--out DIR]
 """
 from __future__ import annotations
 
-import argparse
 import math
 import sys
 import time
@@ -87,14 +86,7 @@ def measures(T, P, T_exp, P_exp):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="CI size: dx = 0.1 m to t = 1 s")
-    ap.add_argument("--out", type=Path, default=HERE / "out")
-    a = ap.parse_args()
-    out = a.out
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "crashes.txt").unlink(missing_ok=True)
-    crashes = mx.Crashes(out / "crashes.txt")
+    a, out, crashes = mx.sweep_start(__doc__, "CI size: dx = 0.1 m to t = 1 s", HERE / "out")
     runs = mx.CsvLog(out / "runs.csv", RUN_COLUMNS)
     probe = mx.CsvLog(out / "probe.csv", PROBE_COLUMNS)
     T_exp, P_exp = read_data()

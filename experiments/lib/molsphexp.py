@@ -102,6 +102,20 @@ class Crashes:
             f.write(f"{what}\t{cmd}\n")
 
 
+def sweep_start(doc: str, quick_help: str, default_out: Path):
+    """The common start of a sweep.py: parses --quick and --out (default `default_out`), creates
+    the output folder, clears its crashes.txt. Returns (args, out, crashes)."""
+    import argparse
+    ap = argparse.ArgumentParser(description=doc.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help=quick_help)
+    ap.add_argument("--out", type=Path, default=default_out)
+    args = ap.parse_args()
+    out = args.out
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "crashes.txt").unlink(missing_ok=True)
+    return args, out, Crashes(out / "crashes.txt")
+
+
 def nonfinite_columns(path: Path) -> dict:
     """Columns of a CSV output holding NaN or Inf: {column: 'nan' | 'inf'}."""
     found = {}
