@@ -209,7 +209,10 @@ void EllipsoidalDrop::declare_parameters(ParameterSet& p) const {
   // 1.5, not the 2-D drop's 1.3: at 1.3 the axis that stretches (c -> 1.9 by t_end) is sampled by one
   // neighbour each way (spacing 1.9 dx = 1.46 h) and the run does not converge (standard SPH, error of
   // the semi-axes 3.3 % at 4032 particles, 3.4 % at 32104); a sweep at 4032 particles gave
-  // 1.3 / 1.5 / 1.6 / 1.73 / 2.0 -> 3.3 / 0.53 / 0.68 / 0.79 / 0.96 % (paper/ellipsoidal_drop.md).
+  // 1.3 / 1.5 / 1.6 / 1.73 / 2.0 -> 3.3 / 0.53 / 0.68 / 0.79 / 0.96 %. At 1.5 standard SPH still does not
+  // converge with resolution (0.53 / 0.60 / 0.63 % at 4032 / 13416 / 32104); 2.0 does (0.96 / 0.50 /
+  // 0.32 %, rate 1.6) at 1.6-2.8x the cost (paper/ellipsoidal_drop.md). 1.5 is the best at the default
+  // resolution; convergence studies should set h_factor = 2.
   p.declare_real("h_factor", 1.5, 0.5, 4.0, "smoothing length h in units of the lattice spacing");
 }
 
