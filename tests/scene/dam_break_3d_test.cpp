@@ -207,17 +207,18 @@ BOOST_AUTO_TEST_CASE(both_wall_models_run_through_the_driver) {
   }
 }
 
-// Water filling the whole floor (water_length = tank_length, no obstacle) is a column at rest: with
-// dummy walls it stays at rest. Measured at dx = 0.1 m over 1 s: the rms speed sqrt(2 KE / M) is
-// at most 0.023 m/s, 1.0 % of sqrt(g H) = 2.32 m/s (the start's small imbalance ringing down); the
-// bound 2 % is issue 11's criterion for the 2-D column. (The Lennard-Jones walls carry the column on
-// a spring, as in 2-D: rms speeds of 0.2-0.3 m/s; checked only to contain it.)
+// Water filling the whole floor (water_length = tank_length = 1 m, no obstacle) is a column at
+// rest: with dummy walls it stays at rest. Measured at dx = 0.1 m over 0.5 s (the largest speed
+// comes in the first 0.2 s, the start's small imbalance ringing down): the rms speed
+// sqrt(2 KE / M) is at most 0.027 m/s, 1.2 % of sqrt(g H) = 2.32 m/s; the bound 2 % is issue 11's
+// criterion for the 2-D column. (The Lennard-Jones walls carry the column on a spring, as in 2-D:
+// rms speeds up to 0.38 m/s; checked only to contain it.)
 BOOST_AUTO_TEST_CASE(a_column_at_rest_stays_at_rest) {
   for (const char* walls : {"dummy", "lennard-jones"}) {
     RunOptions o;
     o.scene = "dam-break-3d";
-    o.assignments = {"dx=0.1", "water_length=3.22", "obstacle=off", std::string("walls=") + walls};
-    o.t_end = 1.0;
+    o.assignments = {"dx=0.1", "tank_length=1", "water_length=1", "obstacle=off", std::string("walls=") + walls};
+    o.t_end = 0.5;
     o.output_every = 0.05;
     o.output = fs::temp_directory_path() / (std::string("molsph_test_column_3d_") + walls);
     fs::remove_all(o.output);
@@ -226,11 +227,13 @@ BOOST_AUTO_TEST_CASE(a_column_at_rest_stays_at_rest) {
     BOOST_TEST(r.status == "ok", walls << ": " << r.message);
     std::vector<std::string> columns;
     const auto rows = read_series(o.output / "series.csv", columns);
+    BOOST_TEST_REQUIRE(rows.size() == 11u);
     const auto ke = static_cast<std::size_t>(std::find(columns.begin(), columns.end(), "kinetic_energy") - columns.begin());
     BOOST_REQUIRE(ke < columns.size());
-    const double mass = 1000.0 * 3.22 * 1.0 * 0.55;  // within the start's density variation (0.3 %)
+    const double mass = 1000.0 * 1.0 * 1.0 * 0.55;  // within the start's density variation (0.3 %)
     double largest = 0.0;
     for (const auto& row : rows) largest = std::max(largest, std::sqrt(2.0 * row[ke] / mass));
+    BOOST_TEST_MESSAGE(walls << ": largest rms speed " << largest << " m/s");
     if (std::string(walls) == "dummy") BOOST_TEST(largest < 0.02 * std::sqrt(9.81 * 0.55), "rms speed " << largest);
     BOOST_TEST(json_number(read(o.output / "summary.json"), "max_penetrated") == 0);
   }
