@@ -1,7 +1,6 @@
 #include "molsph/scene/dam_break_3d.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <tuple>
@@ -98,11 +97,9 @@ Points<3> without_duplicates(std::vector<Vec3> pts, double tol) {
   return out;
 }
 
-bool inside_obstacle(const Spheric2Geometry& g, const Vec3& p, double shrink) {
-  if (!g.obstacle) return false;
-  const Vec3 lo = g.obstacle_lo(), hi = g.obstacle_hi();
-  return p.x() > lo.x() + shrink && p.x() < hi.x() - shrink && p.y() > lo.y() + shrink && p.y() < hi.y() - shrink &&
-         p.z() < hi.z() - shrink;
+/// p strictly inside the obstacle box (false without an obstacle).
+bool inside_obstacle(const Spheric2Geometry& g, const Vec3& p) {
+  return g.obstacle && (p.array() > g.obstacle_lo().array()).all() && (p.array() < g.obstacle_hi().array()).all();
 }
 
 }  // namespace
@@ -205,7 +202,7 @@ Points<3> spheric2_dummy_wall_particles(const Spheric2Geometry& g, int layers, P
   const std::vector<Face> fs = faces(g);
   const auto in_solid = [&](const Vec3& p) {
     return p.x() < 0.0 || p.x() > g.tank_length || p.y() < 0.0 || p.y() > g.tank_width || p.z() < 0.0 ||
-           inside_obstacle(g, p, 0.0);
+           inside_obstacle(g, p);
   };
   std::vector<Vec3> pts, into_fluid;
   for (std::size_t f = 0; f < fs.size(); ++f) {

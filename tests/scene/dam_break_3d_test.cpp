@@ -214,29 +214,27 @@ BOOST_AUTO_TEST_CASE(both_wall_models_run_through_the_driver) {
 // criterion for the 2-D column. (The Lennard-Jones walls carry the column on a spring, as in 2-D:
 // rms speeds up to 0.38 m/s, measured the same way; not a property to test.)
 BOOST_AUTO_TEST_CASE(a_column_at_rest_stays_at_rest) {
-  for (const char* walls : {"dummy"}) {
-    RunOptions o;
-    o.scene = "dam-break-3d";
-    o.assignments = {"dx=0.1", "tank_length=1", "water_length=1", "obstacle=off", std::string("walls=") + walls};
-    o.t_end = 0.5;
-    o.output_every = 0.05;
-    o.output = fs::temp_directory_path() / (std::string("molsph_test_column_3d_") + walls);
-    fs::remove_all(o.output);
-    o.quiet = true;
-    const RunResult r = run_simulation(o);
-    BOOST_TEST(r.status == "ok", walls << ": " << r.message);
-    std::vector<std::string> columns;
-    const auto rows = read_series(o.output / "series.csv", columns);
-    BOOST_TEST_REQUIRE(rows.size() == 11u);
-    const auto ke = static_cast<std::size_t>(std::find(columns.begin(), columns.end(), "kinetic_energy") - columns.begin());
-    BOOST_REQUIRE(ke < columns.size());
-    const double mass = 1000.0 * 1.0 * 1.0 * 0.55;  // within the start's density variation (0.3 %)
-    double largest = 0.0;
-    for (const auto& row : rows) largest = std::max(largest, std::sqrt(2.0 * row[ke] / mass));
-    BOOST_TEST_MESSAGE(walls << ": largest rms speed " << largest << " m/s");
-    BOOST_TEST(largest < 0.02 * std::sqrt(9.81 * 0.55), "rms speed " << largest);
-    BOOST_TEST(json_number(read(o.output / "summary.json"), "max_penetrated") == 0);
-  }
+  RunOptions o;
+  o.scene = "dam-break-3d";
+  o.assignments = {"dx=0.1", "tank_length=1", "water_length=1", "obstacle=off", "walls=dummy"};
+  o.t_end = 0.5;
+  o.output_every = 0.05;
+  o.output = fs::temp_directory_path() / "molsph_test_column_3d_dummy";
+  fs::remove_all(o.output);
+  o.quiet = true;
+  const RunResult r = run_simulation(o);
+  BOOST_TEST(r.status == "ok", r.message);
+  std::vector<std::string> columns;
+  const auto rows = read_series(o.output / "series.csv", columns);
+  BOOST_TEST_REQUIRE(rows.size() == 11u);
+  const auto ke = static_cast<std::size_t>(std::find(columns.begin(), columns.end(), "kinetic_energy") - columns.begin());
+  BOOST_REQUIRE(ke < columns.size());
+  const double mass = 1000.0 * 1.0 * 1.0 * 0.55;  // within the start's density variation (0.3 %)
+  double largest = 0.0;
+  for (const auto& row : rows) largest = std::max(largest, std::sqrt(2.0 * row[ke] / mass));
+  BOOST_TEST_MESSAGE("largest rms speed " << largest << " m/s");
+  BOOST_TEST(largest < 0.02 * std::sqrt(9.81 * 0.55), "rms speed " << largest);
+  BOOST_TEST(json_number(read(o.output / "summary.json"), "max_penetrated") == 0);
 }
 
 BOOST_AUTO_TEST_SUITE_END()
