@@ -5,7 +5,8 @@
 # drop and the dam break, every formulation, both neighbour searches; writes the CSVs and the
 # log into out/ and plots out/scaling.png, out/order.png. --quick (CI): N up to 1.6e4, under a
 # minute; then three_d.py (3-D: the ellipsoidal drop from 1e4 to 1e6 particles and SPHERIC test 2
-# at dx 0.04-0.01, out/three_d.csv). The full run takes about 15 minutes on 2 cores.
+# at dx 0.04-0.01, out/three_d.csv) and resort.py (a shuffled start with and without re-numbering
+# during the run, out/resort.csv). The full run takes about 20 minutes on 2 cores.
 #   experiments/09_scaling/run.sh [--quick]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -30,3 +31,7 @@ mkdir -p "$out"
 # 3-D (issue 14): pairs per second, cost per step against N, bytes per particle, through molsph.
 MOLSPH=${MOLSPH:-$root/build/release/molsph} /usr/bin/python3 "$here/three_d.py" --out "$out" "${mode[@]}" 2>&1 |
   tee "$out/three_d.log"
+# Particles kept in order during a run (issue 13 item 2): a shuffled start with and without
+# resort_every, and the dam break with it, through molsph (out/resort.csv).
+MOLSPH=${MOLSPH:-$root/build/release/molsph} /usr/bin/python3 "$here/resort.py" --out "$out" "${mode[@]}" 2>&1 |
+  tee "$out/resort.log"

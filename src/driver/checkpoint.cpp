@@ -140,6 +140,11 @@ std::string encode_checkpoint(const Checkpoint& c) {
     p.str(value);
   }
   p.f64(c.integration_seconds);
+  p.u64(c.ids.size());
+  for (const long id : c.ids) p.i64(id);
+  p.i64(c.resort_builds);
+  p.vec(c.neighbour_reference);
+  p.i64(c.resorts);
 
   Writer out;
   out.bytes().append(kCheckpointMagic);
@@ -210,6 +215,11 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& source) 
     value = r.str("option value");
   }
   c.integration_seconds = r.f64("integration_seconds");
+  c.ids.resize(r.count("ids", 8));
+  for (long& id : c.ids) id = r.i64("id");
+  c.resort_builds = r.i64("resort_builds");
+  c.neighbour_reference = r.vec("neighbour_reference");
+  c.resorts = r.i64("resorts");
   r.finish();
   return c;
 }

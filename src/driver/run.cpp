@@ -74,23 +74,43 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
   const auto checkpoint_path = o.output / "checkpoint";
 
   SceneSetup<D> setup = scene.build(params);  // refuses invalid geometry before any output exists
-  const std::vector<long> ids = order_particles(setup, params);  // ids[k]: scene's number of particle k
+  std::vector<long> ids = order_particles(setup, params);  // ids[k]: scene's number of particle k
   const long n = setup.model->particles();
+  const long resort_every = params.integer("resort_every");
+  const ParticleOrder resort_order = parse_particle_order(params.choice("resort_order"));
+  // E(0) and the energy scale from the scene's initial state in the set-up numbering, also when
+  // resuming (the same sum in the same order as the uninterrupted run's).
+  const RunawayGuard<D> guard_at_start = [&] {
+    const StateLayout<D> layout{n};
+    std::vector<double> y0(static_cast<std::size_t>(layout.size()));
+    load_initial_state(setup, layout, y0.data());
+    return RunawayGuard<D>(runaway_limits(params), *setup.diagnostics, ConstStateView<D>(layout, y0.data()));
+  }();
+  if (from) {
+    // The numbering the checkpoint's state is in (it changes during a run with resort_every).
+    try {
+      const std::vector<long> perm = permutation_between(ids, from->ids);
+      permute_particles(setup, perm);
+      ids = from->ids;
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("checkpoint '{}' is corrupt: {}", checkpoint_path.string(), e.what()));
+    }
+  }
   const PressureProbes<D> probes(o.probes, o.kernel, setup.model);  // a wrong coordinate count is refused here
-  const std::unique_ptr<SphSystem<D>> composed = make_system(setup, choices, params);
-  SphSystem<D>& system = *composed;
+  // The system is composed afresh when resort_every re-numbers the particles (below).
+  std::unique_ptr<SphSystem<D>> composed = make_system(setup, choices, params);
+  SphSystem<D>* system = composed.get();
   // dE/dt at each output, for scenes that report it: a second formulation of its own, so the
   // integration, its counters and its neighbour lists are those of a run without it.
-  const std::unique_ptr<EnergyRateProbe<D>> energy_probe =
-      setup.diagnostics->measures_energy_rate() ? make_energy_rate_probe(system, choices, params) : nullptr;
+  std::unique_ptr<EnergyRateProbe<D>> energy_probe =
+      setup.diagnostics->measures_energy_rate() ? make_energy_rate_probe(*system, choices, params) : nullptr;
 
   SundialsContext ctx;
-  SerialVector y(system.size(), ctx);
-  load_initial_state(setup, system.layout(), y.data());
-  // E(0) and the energy scale from the scene's initial state, also when resuming.
-  RunawayGuard<D> guard(runaway_limits(params), *setup.diagnostics, ConstStateView<D>(system.layout(), y.data()));
+  SerialVector y(system->size(), ctx);
+  load_initial_state(setup, system->layout(), y.data());
+  RunawayGuard<D> guard = guard_at_start;
   if (from) {
-    if (from->particles != n || static_cast<long>(from->state.size()) != system.size())
+    if (from->particles != n || static_cast<long>(from->state.size()) != system->size())
       throw InputError(fmt::format("checkpoint '{}' holds {} particles; its configuration builds {}",
                                    checkpoint_path.string(), from->particles, n));
     std::copy(from->state.begin(), from->state.end(), y.data());
@@ -121,7 +141,7 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
   std::vector<std::string> columns = {"t"};
   for (const auto& c : diag.columns()) columns.push_back(c);
   for (const auto& c : probes.columns()) columns.push_back(c);
-  for (const auto& c : system.formulation().counter_names()) columns.push_back(c);
+  for (const auto& c : system->formulation().counter_names()) columns.push_back(c);
   for (const char* c : {"steps", "rhs_evaluations", "dt"}) columns.push_back(c);
   std::string series = fmt::format("{}\n", fmt::join(columns, ","));
   if (from) {
@@ -131,14 +151,14 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
     series = from->series;
     // The checked state and the integrator's carried state, before anything is written.
     try {
-      system.check_state(from->t, y.data());
+      system->check_state(from->t, y.data());
     } catch (const UnstableError& e) {
       throw InputError(fmt::format("checkpoint '{}' is corrupt: its state fails the check: {}",
                                    checkpoint_path.string(), e.what()));
     }
-    integrator->resume(system, from->t, y, step, from->integrator_state);
-    system.restore_rhs_evaluations(from->rhs_evaluations);
-    system.restore_neighbour_builds(from->neighbour_builds);
+    integrator->resume(*system, from->t, y, step, from->integrator_state);
+    system->restore_rhs_evaluations(from->rhs_evaluations);
+    system->restore_neighbour_lists(from->neighbour_builds, from->neighbour_reference);
   }
 
   // Outputs: the folder, its lock, then the first file (which proves the folder writable).
@@ -153,6 +173,8 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
 
   RunResult result;
   result.status = "ok";
+  long resort_builds = from ? from->resort_builds : 0;  // neighbour builds at the last re-numbering
+  long resorts = from ? from->resorts : 0;              // re-numberings so far
   long failed_particle = -1;
   double t_failed = std::nan("");
   double integration_seconds = 0.0;
@@ -170,7 +192,7 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
         .add("t_end", t_end)
         .add("t_reached", t_good)
         .add("steps", st.steps)
-        .add("rhs_evaluations", system.rhs_evaluations())
+        .add("rhs_evaluations", system->rhs_evaluations())
         .add("rejected_steps", st.rejected_steps)
         .add("wall_seconds", wall)
         .add("integration_seconds", integration_seconds)
@@ -190,9 +212,10 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
         .add("h", setup.model->h)
         .add("c0", setup.model->eos.c0())
         .add("layout", setup.layout_note)
-        .add("neighbour_search", system.neighbour_lists().search().name())
+        .add("neighbour_search", system->neighbour_lists().search().name())
         .add("neighbour_skin", o.neighbour_skin)
-        .add("neighbour_builds", system.neighbour_lists().builds())
+        .add("neighbour_builds", system->neighbour_lists().builds())
+        .add("particle_resorts", resorts)
         .add("threads", static_cast<long>(threads))
         .add("command_line", o.command_line)
         .add("git_commit", molsph::git_commit())
@@ -220,16 +243,16 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
   VtkWriter vtk(o.output, o.vtk, from ? from->vtk_files : std::vector<std::pair<double, std::string>>{});
 
   auto record = [&](double t) {
-    const ConstStateView<D> s(system.layout(), y.data());
+    const ConstStateView<D> s(system->layout(), y.data());
     std::vector<double> row = {t};
-    const double energy_rate = energy_probe ? energy_probe->measure(system, t, y.data()) : std::nan("");
+    const double energy_rate = energy_probe ? energy_probe->measure(*system, t, y.data()) : std::nan("");
     for (double v : diag.measure(t, s, energy_rate)) row.push_back(v);
     for (double v : probes.measure(s)) row.push_back(v);
     vtk.write(t, s, *setup.model, setup.boundary, &ids);
-    for (double v : system.formulation().counters()) row.push_back(v);
+    for (double v : system->formulation().counters()) row.push_back(v);
     const IntegratorStats st = integrator->stats();
     row.push_back(static_cast<double>(st.steps));
-    row.push_back(static_cast<double>(system.rhs_evaluations()));
+    row.push_back(static_cast<double>(system->rhs_evaluations()));
     row.push_back(st.last_dt);
     series += fmt::format("{:.17g}\n", fmt::join(row, ","));
     write_file_atomically(series_path, series);
@@ -252,10 +275,15 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
     c.t = integrator->time();
     c.t_end = t_end;
     c.next_output = next_output;
-    c.rhs_evaluations = system.rhs_evaluations();
-    c.neighbour_builds = system.neighbour_lists().builds();
+    c.rhs_evaluations = system->rhs_evaluations();
+    c.neighbour_builds = system->neighbour_lists().builds();
+    const auto& reference = system->neighbour_lists().reference_positions();
+    c.neighbour_reference.assign(reference.data(), reference.data() + reference.size());
+    c.ids = ids;
+    c.resort_builds = resort_builds;
+    c.resorts = resorts;
     c.integrator_state = integrator->save_state();
-    c.state.assign(y.data(), y.data() + system.size());
+    c.state.assign(y.data(), y.data() + system->size());
     c.diagnostics = diag.running_state();
     c.runaway_guard = guard.running_state();
     c.vtk_files = vtk.written();
@@ -279,10 +307,10 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
   bool between_outputs = false;  // the state is past output k_current - 1 and not at a recorded one
   bool checkpoint_due = false;   // a checkpoint time was passed on the step that reached the output
   const double max_wall = o.max_wall_seconds.value_or(std::numeric_limits<double>::infinity());
-  integrator->set_step_observer([&](const AcceptedStep& accepted) {
+  const Integrator::StepObserver observer = [&](const AcceptedStep& accepted) {
     const double t = accepted.t;
     progress.update(t, accepted.stats);
-    guard.check(accepted, ConstStateView<D>(system.layout(), accepted.y));
+    guard.check(accepted, ConstStateView<D>(system->layout(), accepted.y));
     if (const int sig = InterruptGuard::received()) throw Interrupted{sig};
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count() > max_wall)
       throw Interrupted{0};
@@ -292,7 +320,52 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
       if (t < output_time(k_current)) write_checkpoint_now(k_current);
       else checkpoint_due = true;
     }
-  });
+  };
+  integrator->set_step_observer(observer);
+
+  // resort_every (scene/particle_order.hpp): at an output, once the Verlet list has been built
+  // resort_every times since the last re-numbering, the particles are re-numbered along
+  // resort_order as an in-memory checkpoint and resume: the state, the last recorded state, the
+  // integrator's carried vectors and the masses permuted together, the system (and the energy
+  // probe) composed afresh for the new order, a new integrator resumed from the saved state. A
+  // resumed run does the same at the same outputs: the Verlet list's builds are checkpointed.
+  const auto resort_due = [&] {
+    return resort_every > 0 && system->neighbour_lists().builds() - resort_builds >= resort_every;
+  };
+  const auto resort = [&] {
+    IntegratorState saved = integrator->save_state();
+    const double t = integrator->time();
+    const long rhs = system->rhs_evaluations();
+    const long builds = system->neighbour_lists().builds();
+    const StateLayout<D> layout = system->layout();
+    const std::vector<long> perm =
+        locality_permutation<D>(ConstStateView<D>(layout, y.data()).x, setup.model->h, resort_order);
+    permute_state(layout, perm, y.data());
+    permute_state(layout, perm, last_good.data());
+    for (auto& v : saved.vectors) {  // a state-shaped vector, or one value or Dim values a particle
+      const auto size = static_cast<long>(v.size());
+      if (size == layout.size()) permute_state(layout, perm, v.data());
+      else if (size == D * n || size == n) permute_values(perm, static_cast<int>(size / n), v.data());
+      else
+        throw std::logic_error(fmt::format("integrator '{}' carries a vector of {} values for {} particles",
+                                           integrator->name(), v.size(), n));
+    }
+    permute_masses(*setup.model, perm);
+    ids = permuted_ids(ids, perm);
+    setup.forces = system->release_body_forces();
+    energy_probe.reset();  // it refers to the system's wall particles
+    composed = make_system(setup, choices, params);
+    system = composed.get();
+    system->restore_rhs_evaluations(rhs);
+    system->restore_neighbour_builds(builds);
+    if (setup.diagnostics->measures_energy_rate()) energy_probe = make_energy_rate_probe(*system, choices, params);
+    std::unique_ptr<Integrator> resumed = make_integrator(o.integrator);
+    resumed->set_step_observer(observer);
+    resumed->resume(*system, t, y, step, saved);
+    integrator = std::move(resumed);
+    resort_builds = builds + 1;  // the fresh list's first build is the re-numbering's, not the flow's
+    ++resorts;
+  };
   // Something left unwritten (disk full) is named in the message; the run's status is error
   // unless it already ended otherwise (interrupted keeps 128 + N: the signal is the outcome).
   const auto unwritten = [&](const std::exception& e) {
@@ -302,8 +375,8 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
   try {
     const long first = from ? from->next_output : 1;
     if (!from) {
-      system.check_state(0.0, y.data());
-      integrator->initialize(system, 0.0, y, step);
+      system->check_state(0.0, y.data());
+      integrator->initialize(*system, 0.0, y, step);
       record(0.0);
     }
     for (long k = first; output_time(k - 1) < t_end; ++k) {
@@ -319,6 +392,7 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
       record(t_out);
       between_outputs = false;
       if (t_out >= t_end) break;
+      if (resort_due()) resort();
       if (std::exchange(checkpoint_due, false)) write_checkpoint_now(k + 1);
       write_summary("running");
     }
@@ -369,7 +443,7 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
   integration_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - integration_start).count();
   result.t_reached = t_good;
   try {
-    write_file_atomically(final_path, particle_table_csv(ConstStateView<D>(system.layout(), last_good.data()), *setup.model, ids));
+    write_file_atomically(final_path, particle_table_csv(ConstStateView<D>(system->layout(), last_good.data()), *setup.model, ids));
   } catch (const std::bad_alloc&) {
     unwritten(std::runtime_error(fmt::format("out of memory writing '{}'", final_path.string())));
   } catch (const std::exception& e) {

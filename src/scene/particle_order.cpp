@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
+#include <random>
 
 #include <fmt/format.h>
 
@@ -91,13 +92,21 @@ ParticleOrder parse_particle_order(const std::string& name) {
   if (name == "cells") return ParticleOrder::cells;
   if (name == "morton") return ParticleOrder::morton;
   if (name == "hilbert") return ParticleOrder::hilbert;
-  throw InputError(fmt::format("unknown particle order '{}' (choose one of: input, cells, morton, hilbert)", name));
+  if (name == "shuffled") return ParticleOrder::shuffled;
+  throw InputError(
+      fmt::format("unknown particle order '{}' (choose one of: input, cells, morton, hilbert, shuffled)", name));
 }
 
 void declare_particle_order(ParameterSet& p) {
-  p.declare_choice("particle_order", "input", {"input", "cells", "morton", "hilbert"},
+  p.declare_choice("particle_order", "input", {"input", "cells", "morton", "hilbert", "shuffled"},
                    "numbering of the fluid particles, applied once at set-up: the scene's own, or along the cell "
-                   "grid / a Morton / Hilbert curve for memory locality (outputs keep the scene's ids)");
+                   "grid / a Morton / Hilbert curve for memory locality, or shuffled (a fixed-seed random "
+                   "permutation: the worst case for locality, for benchmarks); outputs keep the scene's ids");
+  p.declare_integer("resort_every", 0, 0, 1'000'000'000,
+                    "re-number the fluid along resort_order at the first output after every K neighbour-list "
+                    "builds (restores locality the flow has mixed; results change by round-off only); 0: never");
+  p.declare_choice("resort_order", "morton", {"cells", "morton", "hilbert"},
+                   "the order resort_every re-numbers along");
 }
 
 template <int Dim>
@@ -106,6 +115,14 @@ std::vector<long> locality_permutation(const Points<Dim>& x, double cell, Partic
   std::vector<long> perm(static_cast<std::size_t>(n));
   std::iota(perm.begin(), perm.end(), 0L);
   if (order == ParticleOrder::input || n == 0) return perm;
+  if (order == ParticleOrder::shuffled) {
+    // Fisher-Yates with the standard's mt19937_64 (its sequence is fixed by the standard, where
+    // std::shuffle's use of it is the library's): the same permutation on every platform.
+    std::mt19937_64 rng(20260917ULL);
+    for (long i = n - 1; i > 0; --i)
+      std::swap(perm[static_cast<std::size_t>(i)], perm[static_cast<std::size_t>(rng() % static_cast<std::uint64_t>(i + 1))]);
+    return perm;
+  }
   if (!(cell > 0.0) || !x.allFinite()) throw InputError("particle ordering needs a positive cell size and finite positions");
   const double side = order == ParticleOrder::cells ? 2.0 * cell : cell;
   const Eigen::Matrix<double, Dim, 1> lo = x.rowwise().minCoeff();
@@ -132,14 +149,16 @@ std::vector<long> locality_permutation(const Points<Dim>& x, double cell, Partic
         case ParticleOrder::cells: k = c[1] * cells[0] + c[0]; break;
         case ParticleOrder::morton: k = spread_bits(c[0]) | (spread_bits(c[1]) << 1); break;
         case ParticleOrder::hilbert: k = hilbert_index(pow2, c[0], c[1]); break;
-        case ParticleOrder::input: break;
+        case ParticleOrder::input:
+        case ParticleOrder::shuffled: break;
       }
     } else {
       switch (order) {
         case ParticleOrder::cells: k = (c[2] * cells[1] + c[1]) * cells[0] + c[0]; break;
         case ParticleOrder::morton: k = spread_bits_3(c[0]) | (spread_bits_3(c[1]) << 1) | (spread_bits_3(c[2]) << 2); break;
         case ParticleOrder::hilbert: k = hilbert_index_3(bits, c); break;
-        case ParticleOrder::input: break;
+        case ParticleOrder::input:
+        case ParticleOrder::shuffled: break;
       }
     }
   }
@@ -174,6 +193,61 @@ void permute_particles(SceneSetup<Dim>& s, const std::vector<long>& perm) {
 }
 
 template <int Dim>
+void permute_state(const StateLayout<Dim>& layout, const std::vector<long>& perm, double* y) {
+  const long n = layout.particles;
+  if (static_cast<long>(perm.size()) != n) throw InputError("particle permutation does not match the particle count");
+  StateView<Dim> s(layout, y);
+  const Points<Dim> v = s.v, x = s.x;
+  const Eigen::VectorXd rho = s.rho;
+  for (long k = 0; k < n; ++k) {
+    const long p = perm[static_cast<std::size_t>(k)];
+    s.v.col(k) = v.col(p);
+    s.x.col(k) = x.col(p);
+    s.rho[k] = rho[p];
+  }
+}
+
+void permute_values(const std::vector<long>& perm, int per_particle, double* data) {
+  const auto n = perm.size(), w = static_cast<std::size_t>(per_particle);
+  const std::vector<double> old(data, data + n * w);
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t c = 0; c < w; ++c) data[k * w + c] = old[static_cast<std::size_t>(perm[k]) * w + c];
+}
+
+template <int Dim>
+void permute_masses(SphModel<Dim>& model, const std::vector<long>& perm) {
+  const Eigen::VectorXd mass = model.mass;
+  for (std::size_t k = 0; k < perm.size(); ++k) model.mass[static_cast<long>(k)] = mass[perm[k]];
+}
+
+std::vector<long> permuted_ids(const std::vector<long>& ids, const std::vector<long>& perm) {
+  std::vector<long> out(perm.size());
+  for (std::size_t k = 0; k < perm.size(); ++k) out[k] = ids[static_cast<std::size_t>(perm[k])];
+  return out;
+}
+
+std::vector<long> permutation_between(const std::vector<long>& from, const std::vector<long>& to) {
+  const auto n = from.size();
+  if (to.size() != n) throw InputError(fmt::format("{} particle ids where {} were expected", to.size(), n));
+  std::vector<long> where(n, -1);
+  for (std::size_t k = 0; k < n; ++k) {
+    const long id = from[k];
+    if (id < 0 || static_cast<std::size_t>(id) >= n) throw InputError(fmt::format("particle id {} out of range", id));
+    where[static_cast<std::size_t>(id)] = static_cast<long>(k);
+  }
+  std::vector<long> perm(n);
+  std::vector<char> seen(n, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const long id = to[k];
+    if (id < 0 || static_cast<std::size_t>(id) >= n || seen[static_cast<std::size_t>(id)])
+      throw InputError(fmt::format("the particle ids are not a permutation (id {} at slot {})", id, k));
+    seen[static_cast<std::size_t>(id)] = 1;
+    perm[k] = where[static_cast<std::size_t>(id)];
+  }
+  return perm;
+}
+
+template <int Dim>
 std::vector<long> order_particles(SceneSetup<Dim>& s, const ParameterSet& p) {
   const ParticleOrder order = parse_particle_order(p.choice("particle_order"));
   std::vector<long> perm = locality_permutation<Dim>(s.x, s.model->h, order);
@@ -185,6 +259,10 @@ template std::vector<long> locality_permutation<2>(const Points<2>&, double, Par
 template std::vector<long> locality_permutation<3>(const Points<3>&, double, ParticleOrder);
 template void permute_particles<2>(SceneSetup<2>&, const std::vector<long>&);
 template void permute_particles<3>(SceneSetup<3>&, const std::vector<long>&);
+template void permute_state<2>(const StateLayout<2>&, const std::vector<long>&, double*);
+template void permute_state<3>(const StateLayout<3>&, const std::vector<long>&, double*);
+template void permute_masses<2>(SphModel<2>&, const std::vector<long>&);
+template void permute_masses<3>(SphModel<3>&, const std::vector<long>&);
 template std::vector<long> order_particles<2>(SceneSetup<2>&, const ParameterSet&);
 template std::vector<long> order_particles<3>(SceneSetup<3>&, const ParameterSet&);
 

@@ -36,6 +36,10 @@ Checkpoint example() {
   c.config = "# comment\nparticles = 2\n";
   c.options = {{"scene", "elliptical-drop"}, {"set", "particles=2"}, {"empty", ""}};
   c.integration_seconds = 12.5;
+  c.ids = {1, 0};  // re-numbered (resort_every)
+  c.resort_builds = 41;
+  c.neighbour_reference = {0.25, -0.5, 1.0 / 3.0, 2.0};
+  c.resorts = 3;
   return c;
 }
 
@@ -92,6 +96,10 @@ BOOST_AUTO_TEST_CASE(round_trip_is_bit_exact) {
   BOOST_TEST(d.options[1].second == "particles=2");
   BOOST_TEST(d.options[2].second.empty());
   BOOST_TEST(d.integration_seconds == 12.5);
+  BOOST_TEST(d.ids == c.ids);
+  BOOST_TEST(d.resort_builds == 41);
+  BOOST_TEST(d.neighbour_reference == c.neighbour_reference);
+  BOOST_TEST(d.resorts == 3);
   BOOST_TEST(encode_checkpoint(d) == bytes);
 }
 

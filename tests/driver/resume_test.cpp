@@ -44,6 +44,7 @@ struct Case {
   bool vtk = false;
   const char* probes = nullptr;  // --probe, ';'-joined: the p_NAME columns must resume bit for bit too
   const char* walls = "lennard-jones";  // the dam-break scenes' wall model
+  const char* extra = nullptr;          // more --set assignments, ';'-joined
 };
 
 std::ostream& operator<<(std::ostream& os, const Case& c) { return os << c.name; }
@@ -76,6 +77,21 @@ const Case kFixedStep[] = {
      false, "floor=0.5,0.5,0.05;top=2.42,0.5,0.021", "dummy"},
 };
 
+const Case kResort[] = {
+    // Re-numbering during the run (resort_every, issue 13 item 2) from a shuffled start: the
+    // resumed run must re-number at the same outputs into the same order (the checkpoint carries
+    // the ids and the Verlet list's reference positions), for a one-step method, a SUNDIALS table
+    // (its re-created stepper), dummy walls (the wall-fluid lists) and 3-D.
+    {"modified_euler_resort", "elliptical-drop", "modified-euler", StepControl::Mode::cfl, 0.3, false, "standard",
+     true, nullptr, "lennard-jones", "particle_order=shuffled;resort_every=1"},
+    {"rk4_resort", "elliptical-drop", "rk4", StepControl::Mode::fixed, 1e-5, true, "standard", false, nullptr,
+     "lennard-jones", "particle_order=shuffled;resort_every=2;resort_order=hilbert"},
+    {"dam_break_dummy_walls_resort", "dam-break", "modified-euler", StepControl::Mode::cfl, 0.3, false, "corrected",
+     false, "floor=0.5,0.1", "dummy", "particle_order=shuffled;resort_every=1;resort_order=cells"},
+    {"ellipsoidal_drop_3d_resort", "ellipsoidal-drop", "verlet", StepControl::Mode::cfl, 0.3, false, "standard", false,
+     nullptr, "lennard-jones", "particle_order=shuffled;resort_every=1"},
+};
+
 bool is_drop(const Case& c) { return std::string(c.scene).ends_with("-drop"); }
 
 RunOptions options(const Case& c, const fs::path& dir) {
@@ -94,6 +110,10 @@ RunOptions options(const Case& c, const fs::path& dir) {
   }
   // 20 outputs, not the default 100: a run's time here is mostly the fsync of each output.
   o.output_every = (is_drop(c) ? 0.008 : 0.4) / 20.0;
+  if (c.extra) {
+    std::stringstream list(c.extra);
+    for (std::string a; std::getline(list, a, ';');) o.assignments.push_back(a);
+  }
   o.vtk = c.vtk;
   if (c.probes) {
     std::stringstream list(c.probes);
@@ -138,19 +158,17 @@ void expect_refused(const fs::path& dir, const std::string& fragment) {
   BOOST_TEST(read_file(dir / "series.csv") == series, "a refused resume must write nothing");
 }
 
-}  // namespace
-
-BOOST_AUTO_TEST_SUITE(resume)
-
-// An uninterrupted run (A), the same run writing a checkpoint at 0.55 t_end (B: checkpointing
-// must not change it), and B's folder resumed from that checkpoint (C): all bit-identical.
-BOOST_DATA_TEST_CASE(fixed_step_resume_is_bit_identical, bdata::make(kFixedStep), c) {
+/// An uninterrupted run (A), the same run writing a checkpoint at 0.55 t_end (B: checkpointing
+/// must not change it), and B's folder resumed from that checkpoint (C): all bit-identical.
+void check_resume_is_bit_identical(const Case& c) {
   const fs::path a = fresh_dir(std::string("resume_a_") + c.name), b = fresh_dir(std::string("resume_b_") + c.name),
                  r = fresh_dir(std::string("resume_c_") + c.name);
   BOOST_REQUIRE(run_simulation(options(c, a)).status == "ok");
   RunOptions ob = options(c, b);
   const double t_end = is_drop(c) ? 0.008 : 0.4;
-  ob.checkpoint_every = 0.55 * t_end;  // one checkpoint, in the middle of an output interval
+  // One checkpoint: at output 11 of 20, or - re-numbering at outputs - half-way to it, so that
+  // the resumed SUNDIALS stepper's one extra evaluation is not also one of run A's re-numberings.
+  ob.checkpoint_every = (c.extra ? 0.525 : 0.55) * t_end;
   BOOST_REQUIRE(run_simulation(ob).status == "ok");
   BOOST_REQUIRE(fs::exists(b / "checkpoint"));
   fs::copy(b, r, fs::copy_options::recursive);
@@ -171,6 +189,8 @@ BOOST_DATA_TEST_CASE(fixed_step_resume_is_bit_identical, bdata::make(kFixedStep)
       BOOST_REQUIRE_EQUAL(sa[i].size(), sd[i].size());
       for (std::size_t k = 0; k < sa[i].size(); ++k) {
         if (k == evaluations && i > 0) {
+          // A SUNDIALS stepper created afresh evaluates once more (at a resume, as at a
+          // re-numbering, which the uninterrupted run A counts too).
           const bool after_resume = d == r && std::stod(sa[i][0]) > t_checkpoint;
           const long extra = c.sundials && after_resume ? 1 : 0;
           BOOST_TEST(std::stol(sd[i][k]) == std::stol(sa[i][k]) + extra, d << " row " << i);
@@ -183,8 +203,11 @@ BOOST_DATA_TEST_CASE(fixed_step_resume_is_bit_identical, bdata::make(kFixedStep)
     for (const char* key : {"t_reached", "steps", "max_a_error", "max_b_error", "max_ab_error", "max_a_extent_error",
                             "max_ab_extent_error", "a_error", "max_runup", "max_penetrated", "max_escaped",
                             "max_energy_rate", "front", "largest_energy_rise", "smallest_step_ratio", "max_axes_error",
-                            "max_abc_error", "max_axes_extent_error", "max_abc_extent_error", "c_error"})
+                            "max_abc_error", "max_axes_extent_error", "max_abc_extent_error", "c_error",
+                            "neighbour_builds", "particle_resorts"})
       BOOST_TEST(json_value(ja, key) == json_value(jd, key), d << " " << key);
+    if (c.extra && std::string(c.extra).find("resort_every") != std::string::npos)
+      BOOST_TEST(std::stol(json_value(ja, "particle_resorts")) >= 3, "the run must re-number (several times)");
     if (c.vtk) {
       BOOST_TEST(read_file(a / "particles.pvd") == read_file(d / "particles.pvd"));
       long files = 0;
@@ -196,6 +219,14 @@ BOOST_DATA_TEST_CASE(fixed_step_resume_is_bit_identical, bdata::make(kFixedStep)
     }
   }
   BOOST_TEST(json_value(read_file(r / "summary.json"), "resumed_at") != "<missing resumed_at>");
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(resume)
+
+BOOST_DATA_TEST_CASE(fixed_step_resume_is_bit_identical, bdata::make(kFixedStep), c) {
+  check_resume_is_bit_identical(c);
 }
 
 // Adaptive steppers cannot restore SUNDIALS' history (error estimates, CVODE's Nordsieck array
@@ -346,6 +377,15 @@ BOOST_AUTO_TEST_CASE(refuses_another_scene_or_run) {
   const fs::path other = run_with_checkpoint("refuse_scene_other", {"--set alpha=0.05"});
   fs::copy_file(other / "checkpoint", drop / "checkpoint", fs::copy_options::overwrite_existing);
   expect_refused(drop, "is of another run");
+}
+
+BOOST_AUTO_TEST_SUITE_END()
+
+// The re-numbering cases in a suite of their own, which CTest runs beside `resume`.
+BOOST_AUTO_TEST_SUITE(resume_resort)
+
+BOOST_DATA_TEST_CASE(resume_with_renumbering_is_bit_identical, bdata::make(kResort), c) {
+  check_resume_is_bit_identical(c);
 }
 
 BOOST_AUTO_TEST_SUITE_END()

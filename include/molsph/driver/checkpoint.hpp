@@ -30,6 +30,12 @@
 //   string   series.csv so far;  string  config.toml (the resolved configuration)
 //   list of (string, string)  the recorded run options, TOML key -> text (driver/run_options.hpp)
 //   f64      integration_seconds spent so far
+//   list of i64  ids: the scene's number of each particle slot of the state, in slot order
+//                (format 5; the numbering changes during a run with resort_every)
+//   i64      resort_builds: neighbour_builds at the last re-numbering (format 5)
+//   f64 vector neighbour_reference: the Verlet list's positions at its last build, Dim x n or
+//                empty (format 5; a resumed run rebuilds the list there, VerletList::restore)
+//   i64      resorts: re-numberings so far (format 5)
 //
 // A file that is too short, has another magic, byte order or format version, or fails its
 // checksum is refused with one line naming the problem; so is one of another molsph version or
@@ -49,8 +55,9 @@ namespace molsph {
 
 // 2: the runaway guard's state, neighbour_builds; 3: the options record generated from the run
 // option table (TOML keys, every recorded option, no step mode field); 4: the dam break's
-// energy_rate column in the series and its max_energy_rate in the diagnostics' running state
-inline constexpr std::uint32_t kCheckpointFormat = 4;
+// energy_rate column in the series and its max_energy_rate in the diagnostics' running state;
+// 5: the particles' ids and the re-numbering counters (resort_every)
+inline constexpr std::uint32_t kCheckpointFormat = 5;
 inline constexpr std::string_view kCheckpointMagic = "MOLSPHCK";
 inline constexpr std::size_t kCheckpointHeaderBytes = 24;  // magic, version, marker, length
 
@@ -70,6 +77,10 @@ struct Checkpoint {
   std::string config;
   std::vector<std::pair<std::string, std::string>> options;
   double integration_seconds = 0.0;
+  std::vector<long> ids;   // ids[k]: the scene's number of state slot k
+  long resort_builds = 0;  // neighbour_builds at the last re-numbering
+  std::vector<double> neighbour_reference;  // the Verlet list's positions at its last build
+  long resorts = 0;        // re-numberings so far
 };
 
 /// FNV-1a, 64 bit, of a byte string (the checkpoint's checksum).

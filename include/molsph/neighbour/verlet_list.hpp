@@ -37,12 +37,26 @@ class VerletList {
   [[nodiscard]] long builds() const { return builds_; }
   /// Continues the count of a run resumed from a checkpoint (the summary's neighbour_builds).
   void restore_builds(long count) { builds_ = count; }
+  /// The positions of the last build (Dim x n; empty before the first), for a checkpoint.
+  [[nodiscard]] const Eigen::Matrix<double, Dim, Eigen::Dynamic>& reference_positions() const { return built_at_; }
+  /// A resumed run continues as the uninterrupted one would: the list is built at the
+  /// checkpoint's reference positions (the same list, the search being a function of them) and
+  /// kept or rebuilt by the same test from then on, so neighbour_builds - and whatever is
+  /// scheduled on it (resort_every) - counts as without the interruption. Not counted as a build.
+  void restore(long builds, const Eigen::Matrix<double, Dim, Eigen::Dynamic>& reference) {
+    builds_ = builds;
+    built_at_ = reference;
+    if (reference.cols() > 0) {
+      search_->build(built_at_, radius_ + skin_, list_);
+      list_.generation = next_neighbour_list_generation();
+    }
+  }
   /// The list as last built (radius + skin), for inspection (memory accounting in the benchmark).
   [[nodiscard]] const NeighbourList& list() const { return list_; }
   [[nodiscard]] double radius() const { return radius_; }
   [[nodiscard]] double skin() const { return skin_; }
   [[nodiscard]] const NeighbourSearch<Dim>& search() const { return *search_; }
-  void invalidate() { built_at_.resize(Dim, 0); }
+  void invalidate() { built_at_.resize(Dim, 0); }  // the next update() rebuilds
 
  private:
   [[nodiscard]] bool valid_for(const PositionsRef<Dim>& x) const {

@@ -48,7 +48,24 @@ class SphSystem final : public OdeSystem {
   [[nodiscard]] const Formulation<Dim>& formulation() const { return *formulation_; }
   [[nodiscard]] const VerletList<Dim>& neighbour_lists() const { return neighbours_; }
   void restore_neighbour_builds(long count) { neighbours_.restore_builds(count); }
+  /// The Verlet list's count and reference positions as a checkpoint carries them (VerletList::restore).
+  void restore_neighbour_lists(long builds, const std::vector<double>& reference) {
+    // The list is over the fluid, or over fluid and wall particles with walls in the sums.
+    const long fluid_and_walls = layout_.particles + (walls_ ? walls_->walls() : 0);
+    if (!reference.empty() && static_cast<long>(reference.size()) != Dim * fluid_and_walls)
+      throw InputError(fmt::format("{} neighbour-list reference coordinates for {} particles", reference.size(),
+                                   fluid_and_walls));
+    neighbours_.restore(builds, Eigen::Map<const Eigen::Matrix<double, Dim, Eigen::Dynamic>>(
+                                    reference.data(), Dim, static_cast<long>(reference.size()) / Dim));
+  }
   [[nodiscard]] const std::vector<std::unique_ptr<BodyForce<Dim>>>& body_forces() const { return forces_; }
+  /// Hands the body forces over (to a system composed afresh for re-numbered particles: they
+  /// hold no per-particle state); this system has none afterwards.
+  [[nodiscard]] std::vector<std::unique_ptr<BodyForce<Dim>>> release_body_forces() {
+    std::vector<std::unique_ptr<BodyForce<Dim>>> f = std::move(forces_);
+    forces_.clear();
+    return f;
+  }
   /// The wall particles inside the sums, or null (walls that act as body forces, or none).
   [[nodiscard]] const WallParticlesInSums<Dim>* walls_in_sums() const { return walls_.get(); }
 
