@@ -61,15 +61,15 @@ def main() -> int:
     cases = [
         ("drop", "elliptical-drop", [f"particles={drop[0]}"], drop[1], "morton", ["particle_order=morton"]),
         ("drop", "elliptical-drop", [f"particles={drop[0]}"], drop[1], "shuffled", ["particle_order=shuffled"]),
-        ("drop", "elliptical-drop", [f"particles={drop[0]}"], drop[1], "shuffled, resort_every=1",
+        ("drop", "elliptical-drop", [f"particles={drop[0]}"], drop[1], "shuffled + resort_every=1",
          ["particle_order=shuffled", "resort_every=1"]),
-        ("drop", "elliptical-drop", [f"particles={drop[0]}"], drop[1], "shuffled, resort_every=4",
+        ("drop", "elliptical-drop", [f"particles={drop[0]}"], drop[1], "shuffled + resort_every=4",
          ["particle_order=shuffled", "resort_every=4"]),
         ("dam-break", "dam-break", [f"dx={dam[0]:g}"], dam[1], "cells", ["particle_order=cells"]),
-        ("dam-break", "dam-break", [f"dx={dam[0]:g}"], dam[1], "cells, resort_every=4",
+        ("dam-break", "dam-break", [f"dx={dam[0]:g}"], dam[1], "cells + resort_every=4",
          ["particle_order=cells", "resort_every=4", "resort_order=cells"]),
         ("dam-break", "dam-break", [f"dx={dam[0]:g}"], dam[1], "shuffled", ["particle_order=shuffled"]),
-        ("dam-break", "dam-break", [f"dx={dam[0]:g}"], dam[1], "shuffled, resort_every=4",
+        ("dam-break", "dam-break", [f"dx={dam[0]:g}"], dam[1], "shuffled + resort_every=4",
          ["particle_order=shuffled", "resort_every=4", "resort_order=cells"]),
     ]
     rows = []
