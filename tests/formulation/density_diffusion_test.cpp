@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -26,6 +27,8 @@
 #include "molsph/formulation/registry.hpp"
 #include "molsph/kernel/cubic_spline.hpp"
 #include "molsph/neighbour/brute_force.hpp"
+#include "molsph/neighbour/neighbour_tiles.hpp"
+#include "molsph/formulation/density_diffusion_antuono2010.hpp"
 #include "molsph/scene/dam_break.hpp"
 #include "../correction/irregular_cloud.hpp"
 #include "../support/run_outputs.hpp"
@@ -202,6 +205,54 @@ BOOST_DATA_TEST_CASE(volume_weighted_sum_is_conserved, bdata::make(kFormulations
   BOOST_TEST_MESSAGE(name << ": sum V_i D_i = " << sum << ", sum V_i |D_i| = " << abs_sum);
   BOOST_TEST(abs_sum > 0.0);
   BOOST_TEST(std::abs(sum) < 1e-12 * abs_sum);
+}
+
+// Standard SPH's own pass for the renormalised density gradient (DensityDiffusionWithCorrection,
+// tiled over 8 particles with the correction's moments and the gradient's raw sums in one sweep)
+// against the pair-by-pair reference it replaced (GradientCorrection::at, then
+// DensityDiffusionAntuono2010::prepare with the corrected gradient of every pair), on an
+// irregular cloud whose edge makes the correction fall back, with a noisy density. The two sum
+// the same terms in the same order; the tiled pass applies the correction matrix once to the
+// sums instead of to every pair, and GCC contracts differently into FMAs: round-off of a sum of
+// ~20 terms of size V |rho_j - rho_i| |grad W| (1e-13 relative to the largest gradient here,
+// bounded at 1e-11).
+BOOST_AUTO_TEST_CASE(tiled_gradient_pass_equals_the_pairwise_one) {
+  const auto c = testing::make_irregular_cloud(20, 0.35, 3);
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const CloudState s =
+      cloud_state(c, [&](const auto& x) { return 1000.0 * (1.0 + 0.003 * x[1] + 0.001 * u(rng)); }, true);
+  const SphModel<2>& model = *s.model;
+  const ConstStateView<2> y(StateLayout<2>{s.n}, s.data.data());
+  const NeighbourList& nl = c.neighbours;
+  const CubicSpline<2> kernel(c.h);
+  const FallbackBlendParameters blend{};
+
+  GradientCorrection<2, CubicSpline<2>> correction(kernel, blend.blend());
+  Eigen::VectorXd volume(s.n);
+  for (long i = 0; i < s.n; ++i) volume[i] = model.mass[i] / y.rho[i];
+  std::vector<CorrectedGradient<2>> corrected(static_cast<std::size_t>(s.n));
+  long fallbacks = 0;
+  for (long i = 0; i < s.n; ++i) {
+    const std::span<const ParticleIndex> list(nl.indices.data() + nl.begin(i),
+                                              static_cast<std::size_t>(nl.end(i) - nl.begin(i)));
+    corrected[static_cast<std::size_t>(i)] = correction.at(y.x.col(i), list, y.x, volume);
+    fallbacks += corrected[static_cast<std::size_t>(i)].safe_weight > 0.0 ? 1 : 0;
+  }
+  DensityDiffusionAntuono2010<2> reference(DensityDiffusionParameters{}, model);
+  reference.prepare(kernel, y, nl, volume, corrected);
+
+  DensityDiffusionWithCorrection<2, CubicSpline<2>> tiled(DensityDiffusionParameters{}, blend, model);
+  TiledNeighbourList<kPairLanes> tiles;
+  tiles.update(nl, s.n);
+  tiled.prepare(model, y, nl, tiles);
+
+  const auto& a = reference.density_gradients();
+  const auto& b = tiled.term().density_gradients();
+  const double largest = a.cwiseAbs().maxCoeff();
+  BOOST_TEST(largest > 0.0);
+  BOOST_TEST(fallbacks > 0, "the cloud's edge must exercise the fallback blend");
+  BOOST_TEST((a - b).cwiseAbs().maxCoeff() <= 1e-11 * largest);
 }
 
 BOOST_AUTO_TEST_SUITE_END()

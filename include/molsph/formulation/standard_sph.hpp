@@ -98,20 +98,16 @@ class StandardSph final : public Formulation<Dim> {
     }
 
     // The lane-major tiles of the lists, rebuilt only when the list changed (neighbour_tiles.hpp).
-    if constexpr (!Diffusion || Transport::enabled) tiles_.update(nl, n);
+    tiles_.update(nl, n);
     // The transport velocity u = v* of eq. (28), needed for all j before the main pass.
     if constexpr (Transport::enabled) transport_.prepare(kernel_, m, y, tiles_);
     const auto u = transport_.velocity(y);
-    if constexpr (Diffusion) diffusion_.prepare(model_, y, nl);
+    if constexpr (Diffusion) diffusion_.prepare(model_, y, nl, tiles_);
 
-    if constexpr (Diffusion) {
-      scalar_pass(y, nl, u, dydt);
-    } else {
-      if (viscosity_.pair_constants().smooth)
-        tiled_pass<true>(y, u, dydt);
-      else
-        tiled_pass<false>(y, u, dydt);
-    }
+    if (viscosity_.pair_constants().smooth)
+      tiled_pass<true>(y, u, dydt);
+    else
+      tiled_pass<false>(y, u, dydt);
   }
 
  private:
@@ -119,10 +115,13 @@ class StandardSph final : public Formulation<Dim> {
 
   /// The pair sums of eq. (22), (23)/(29) and (28) with the particles of a block in SIMD lanes
   /// (neighbour/neighbour_tiles.hpp; issue 13 item 1). Each lane computes its particle's sums
-  /// over its neighbours in the list's order, with the operations of scalar_pass in the same
-  /// order (GCC contracts them into FMAs differently in vector code: the results agree to
-  /// round-off, tests/golden), and the padding adds exact zeros; the kernel and the viscosity's
-  /// switch are selects, not branches, so the lanes never diverge.
+  /// over its neighbours in the list's order, with the operations of the per-particle sums in
+  /// the order of eq. (22), (23) (GCC contracts them into FMAs differently in vector code than
+  /// in the scalar loop this replaced: the results agree to round-off, tests/golden), and the
+  /// padding adds exact zeros; the kernel and the viscosity's
+  /// switch are selects, not branches, so the lanes never diverge. With density diffusion the
+  /// lanes also sum D_i's pair terms (density_diffusion_antuono2010.hpp, pair()), the wall
+  /// particle's gradient replaced by the lane's own as a select.
   template <bool SmoothSwitch>
   void tiled_pass(const ConstStateView<Dim>& y, const Eigen::Ref<const Velocities>& u, StateView<Dim>& dydt) {
     constexpr int L = kPairLanes;
@@ -136,6 +135,9 @@ class StandardSph final : public Formulation<Dim> {
     const double* const volume_all = volume_.data();
     const double* const c_all = viscosity_.sound_speeds();
     const auto viscosity_constants = viscosity_.pair_constants();
+    [[maybe_unused]] const double* const gradient_all = diffusion_gradients();
+    [[maybe_unused]] const long moving = model_.moving_particles();
+    [[maybe_unused]] const double eta2 = diffusion_eta2();
     tiles_.for_each(n, [&](const NeighbourTile<L>& t) {
       // Local copies: the vectoriser does not analyse loads through the closure's references.
       const double* __restrict const x = x_all;
@@ -146,12 +148,15 @@ class StandardSph final : public Formulation<Dim> {
       const double* __restrict const pr = pr_all;
       const double* __restrict const volume = volume_all;
       [[maybe_unused]] const double* __restrict const c = c_all;
+      [[maybe_unused]] const double* __restrict const g = gradient_all;
       [[maybe_unused]] const auto viscosity = viscosity_constants;
       // Lane-major registers: the loop over the lanes is the vector loop, one neighbour step a
       // pass (GCC vectorises only innermost loops here).
       double xi[Dim][L], vi[Dim][L], ui[Dim][L], acc[Dim][L], div[L], pri[L], rhoi[L];
       [[maybe_unused]] double ci[L];
+      [[maybe_unused]] double gi[Dim][L], diffusion[L];  // <grad rho>^L_i; sum_j V_j psi_ij . grad_i W_ij
       load_lanes<Dim>(t, x, xi);
+      if constexpr (Diffusion) load_lanes<Dim>(t, g, gi);
       load_lanes<Dim>(t, v, vi);
       load_lanes<Dim>(t, ut, ui);
 #pragma omp simd
@@ -163,6 +168,7 @@ class StandardSph final : public Formulation<Dim> {
         pri[l] = pr[i];
         rhoi[l] = rho[i];
         if constexpr (Viscosity::enabled) ci[l] = c[i];
+        if constexpr (Diffusion) diffusion[l] = 0.0;
       }
       for (int s = 0; s < t.width; ++s) {
         const ParticleIndex* const js = t.j + s * L;
@@ -193,47 +199,36 @@ class StandardSph final : public Formulation<Dim> {
 #pragma GCC unroll 3
           for (int k = 1; k < Dim; ++k) ug += (ui[k][l] - ut[Dim * j + k]) * grad[k];
           div[l] += volume[j] * ug;
+          if constexpr (Diffusion) {
+            // psi_ij = -2 (rho_j - rho_i) dx / (r^2 + eta^2) - (<grad rho>_i + <grad rho>_j), dx = x_i - x_j;
+            // a wall particle j takes lane i's gradient (pair() says why).
+            const long jg = j < moving ? j : static_cast<long>(t.i[l]);
+            const double a = -2.0 * (rho[j] - rhoi[l]) / (r2 + eta2);
+            double pd = (a * dx[0] - (gi[0][l] + g[Dim * jg])) * grad[0];
+#pragma GCC unroll 3
+            for (int k = 1; k < Dim; ++k) pd += (a * dx[k] - (gi[k][l] + g[Dim * jg + k])) * grad[k];
+            diffusion[l] += volume[j] * pd;
+          }
         }
       }
       for (int l = 0; l < t.lanes; ++l) {
         const long i = t.first + l;
         for (int k = 0; k < Dim; ++k) dydt.v(k, i) = acc[k][l];
         dydt.rho[i] = y.rho[i] * div[l];
+        if constexpr (Diffusion) dydt.rho[i] += diffusion_.term().coefficient() * diffusion[l];
         dydt.x.col(i) = u.col(i);
       }
     });
   }
 
-  /// The same sums particle by particle, with the density-diffusion term (whose pair term is
-  /// not written for lanes).
-  void scalar_pass(const ConstStateView<Dim>& y, const NeighbourList& nl, const Eigen::Ref<const Velocities>& u,
-                   StateView<Dim>& dydt) {
-    const long n = y.particles();
-    const auto& m = model_.mass;
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < n; ++i) {
-      Eigen::Matrix<double, Dim, 1> acc = Eigen::Matrix<double, Dim, 1>::Zero();
-      double div = 0.0;  // sum_j V_j (u_i - u_j) . grad_i W_ij
-      [[maybe_unused]] double diffusion = 0.0;  // sum_j V_j psi_ij . grad_i W_ij
-      const auto xi = y.x.col(i);
-      [[maybe_unused]] const auto vi = y.v.col(i);
-      for (long s = nl.begin(i); s < nl.end(i); ++s) {
-        const long j = nl.indices[static_cast<std::size_t>(s)];
-        const Eigen::Matrix<double, Dim, 1> dx = xi - y.x.col(j);
-        const double r2 = dx.squaredNorm();
-        const Eigen::Matrix<double, Dim, 1> grad = kernel_.gradient_factor(std::sqrt(r2)) * dx;
-        double coeff = pr_[i] + pr_[j];
-        if constexpr (Viscosity::enabled)
-          coeff += viscosity_.pair(i, j, (vi - y.v.col(j)).dot(dx), r2, y.rho[i], y.rho[j]);
-        acc -= (m[j] * coeff) * grad;
-        div += m[j] / y.rho[j] * (u.col(i) - u.col(j)).dot(grad);
-        if constexpr (Diffusion) diffusion += diffusion_.term().pair(y, i, j, dx, r2, grad, diffusion_.volume()[j]);
-      }
-      dydt.v.col(i) = acc;
-      dydt.rho[i] = y.rho[i] * div;
-      if constexpr (Diffusion) dydt.rho[i] += diffusion_.term().coefficient() * diffusion;
-      dydt.x.col(i) = u.col(i);
-    }
+  /// The density diffusion's renormalised gradients (Dim x n, particle-major), or null without it.
+  [[nodiscard]] const double* diffusion_gradients() const {
+    if constexpr (Diffusion) return diffusion_.term().density_gradients().data();
+    else return nullptr;
+  }
+  [[nodiscard]] double diffusion_eta2() const {
+    if constexpr (Diffusion) return diffusion_.term().eta2();
+    else return 0.0;
   }
 
   const SphModel<Dim>& model_;
