@@ -42,11 +42,12 @@ struct ResortCase {
 std::ostream& operator<<(std::ostream& os, const ResortCase& c) { return os << c.name; }
 
 const ResortCase kCases[] = {
-    {"drop_standard", "elliptical-drop", "standard", "particles=600", 0.008, 1.0},
-    {"drop_corrected", "elliptical-drop", "corrected", "particles=600", 0.008, 1.0},
-    {"dam_break_dummy_walls_standard_corrected", "dam-break", "standard-corrected", "dx=0.1;walls=dummy", 0.4, 1.0},
-    {"dam_break_lennard_jones", "dam-break", "standard", "dx=0.1", 0.4, 1.0},
-    {"ellipsoidal_drop_3d", "ellipsoidal-drop", "standard", "particles=500", 0.004, 1.0},
+    // Short runs (a few hundred steps, 20 outputs): the suite also runs under the sanitizers.
+    {"drop_standard", "elliptical-drop", "standard", "particles=600", 0.002, 1.0},
+    {"drop_corrected", "elliptical-drop", "corrected", "particles=600", 0.002, 1.0},
+    {"dam_break_dummy_walls_standard_corrected", "dam-break", "standard-corrected", "dx=0.1;walls=dummy", 0.2, 1.0},
+    {"dam_break_lennard_jones", "dam-break", "standard", "dx=0.1", 0.2, 1.0},
+    {"ellipsoidal_drop_3d", "ellipsoidal-drop", "standard", "particles=500", 0.002, 1.0},
 };
 
 RunOptions options(const ResortCase& c, const fs::path& dir, const std::vector<std::string>& order, int threads = 1) {
@@ -89,7 +90,7 @@ BOOST_AUTO_TEST_SUITE(particle_resort)
 // at every output after a neighbour-list build. The physics is the same; each right-hand side
 // differs by the round-off of a reordered sum (~1e-16 relative per term, the sums having ~20-90
 // terms), which 20-400 steps of a smooth flow carry into the state without exponential growth
-// over these times: measured (drop, 600 particles) 2e-12 m in x. The bound, 1e-8 of the length
+// over these times: measured (drop, 600 particles, 0.008 s) 2e-12 m in x. The bound, 1e-8 of the length
 // scale, is 5000 times that and still 1e-6 of a particle spacing, far below any physical
 // difference (a different set-up, or a lost or duplicated particle, moves positions by O(dx)).
 BOOST_DATA_TEST_CASE(renumbering_changes_only_the_order_of_the_sums, bdata::make(kCases), c) {
