@@ -28,6 +28,9 @@ mkdir -p "$out"
 } > "$out/benchmark.log"
 "$bench" --out "$out" "${mode[@]}" 2>&1 | tee -a "$out/benchmark.log"
 /usr/bin/python3 "$here/plot.py" --out "$out"
+# The roofline reading of standard SPH's loops (issue 13 item 5): counted flops and bytes a pair
+# against the FP64 peak, the calibration loop and a measured triad (out/roofline.csv, .png).
+/usr/bin/python3 "$here/roofline.py" --out "$out" | tee "$out/roofline.log"
 # 3-D (issue 14): pairs per second, cost per step against N, bytes per particle, through molsph.
 MOLSPH=${MOLSPH:-$root/build/release/molsph} /usr/bin/python3 "$here/three_d.py" --out "$out" "${mode[@]}" 2>&1 |
   tee "$out/three_d.log"
