@@ -28,7 +28,6 @@ usage: /usr/bin/python3 smooth_switch.py [--quick] [--out DIR]
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import math
 import sys
 import time
@@ -40,10 +39,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "lib"))
 import molsphexp as mx  # noqa: E402
 
-T04 = HERE.parent / "04_temporal_convergence"
-_spec = importlib.util.spec_from_file_location("temporal_sweep", T04 / "sweep.py")
-ts = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(ts)
+ts = mx.temporal_sweep()
 
 SWITCHES = {"sharp": [], "smooth": ["--set", "av_switch=smooth"]}
 ADAPTIVE = ["dormand-prince", "verner", "fehlberg-78", "cvode-adams"]

@@ -17,7 +17,6 @@ usage: /usr/bin/python3 sweep.py [--quick] [--out DIR] [--temporal-out DIR]
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import subprocess
 import sys
 import time
@@ -28,9 +27,7 @@ sys.path.insert(0, str(HERE.parent / "lib"))
 import molsphexp as mx  # noqa: E402
 
 T04 = HERE.parent / "04_temporal_convergence"
-_spec = importlib.util.spec_from_file_location("temporal_sweep", T04 / "sweep.py")
-ts = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(ts)
+ts = mx.temporal_sweep()
 
 # tolerance sweeps by order: a second-order pair at rtol 1e-9 would take ~1e5 steps for nothing
 FULL_RTOL = {2: [1e-3, 1e-4, 1e-5, 1e-6], 3: [1e-3, 1e-5, 1e-7, 1e-8], 4: [1e-3, 1e-5, 1e-7, 1e-9]}

@@ -102,6 +102,17 @@ class Crashes:
             f.write(f"{what}\t{cmd}\n")
 
 
+def temporal_sweep():
+    """experiments/04_temporal_convergence/sweep.py as a module: its problems (FULL, QUICK), the
+    reference runs and the error measure that experiments 06 share."""
+    import importlib.util
+    path = Path(__file__).resolve().parent.parent / "04_temporal_convergence" / "sweep.py"
+    spec = importlib.util.spec_from_file_location("temporal_sweep", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 def sweep_start(doc: str, quick_help: str, default_out: Path):
     """The common start of a sweep.py: parses --quick and --out (default `default_out`), creates
     the output folder, clears its crashes.txt. Returns (args, out, crashes)."""
