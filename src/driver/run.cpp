@@ -338,17 +338,20 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
     const long rhs = system->rhs_evaluations();
     const long builds = system->neighbour_lists().builds();
     const StateLayout<D> layout = system->layout();
+    // Every carried vector is state-shaped or holds one or Dim values a particle; checked before
+    // anything is permuted, so that a failure leaves the state, the masses and the ids consistent.
+    for (const auto& v : saved.vectors)
+      if (const auto size = static_cast<long>(v.size()); size != layout.size() && size != D * n && size != n)
+        throw std::logic_error(fmt::format("integrator '{}' carries a vector of {} values for {} particles",
+                                           integrator->name(), v.size(), n));
     const std::vector<long> perm =
         locality_permutation<D>(ConstStateView<D>(layout, y.data()).x, setup.model->h, resort_order);
     permute_state(layout, perm, y.data());
     permute_state(layout, perm, last_good.data());
-    for (auto& v : saved.vectors) {  // a state-shaped vector, or one value or Dim values a particle
+    for (auto& v : saved.vectors) {
       const auto size = static_cast<long>(v.size());
       if (size == layout.size()) permute_state(layout, perm, v.data());
-      else if (size == D * n || size == n) permute_values(perm, static_cast<int>(size / n), v.data());
-      else
-        throw std::logic_error(fmt::format("integrator '{}' carries a vector of {} values for {} particles",
-                                           integrator->name(), v.size(), n));
+      else permute_values(perm, static_cast<int>(size / n), v.data());
     }
     permute_masses(*setup.model, perm);
     ids = permuted_ids(ids, perm);
