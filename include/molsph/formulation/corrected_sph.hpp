@@ -56,11 +56,13 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "molsph/core/parameter_set.hpp"
 #include "molsph/correction/fallback_blend.hpp"
 #include "molsph/correction/gradient_correction.hpp"
+#include "molsph/correction/tiled_gradient_correction.hpp"
 #include "molsph/formulation/density_diffusion_antuono2010.hpp"
 #include "molsph/formulation/formulation.hpp"
 #include "molsph/kernel/registry.hpp"
@@ -151,26 +153,33 @@ CorrectedGradient<Dim> plain_kernel_gradient() {
 
 /// Fills `out[i]` with the corrected gradient of every particle and returns the counters; the
 /// pass every corrected formulation starts with. Particles from `moving` on are fixed wall
-/// particles: they get plain_kernel_gradient() and are not counted.
-template <int Dim, class Kernel, class State>
+/// particles: they get plain_kernel_gradient() and are not counted. One tiled sweep
+/// (correction/tiled_gradient_correction.hpp); with the density diffusion on (`diffusion` a
+/// DensityDiffusionAntuono2010) the same sweep stores its <grad rho>^L_i.
+template <int Dim, class Kernel, class State, int L, class Diffusion>
 CorrectionCounters compute_corrected_gradients(const GradientCorrection<Dim, Kernel>& correction, const State& y,
-                                               const NeighbourList& nl, const Eigen::VectorXd& volume,
-                                               std::vector<CorrectedGradient<Dim>>& out, long moving) {
+                                               const NeighbourList& nl, const TiledNeighbourList<L>& tiles,
+                                               const Eigen::VectorXd& volume, std::vector<CorrectedGradient<Dim>>& out,
+                                               long moving, Diffusion& diffusion) {
+  using Vector = Eigen::Matrix<double, Dim, 1>;
+  constexpr bool with_diffusion = std::is_same_v<Diffusion, DensityDiffusionAntuono2010<Dim>>;
   const long n = std::min(y.particles(), moving);
   for (long i = n; i < y.particles(); ++i) out[static_cast<std::size_t>(i)] = plain_kernel_gradient<Dim>();
-  long blended = 0, fallbacks = 0;
-  double min_condition = std::numeric_limits<double>::infinity();
-#pragma omp parallel for schedule(static) reduction(+ : blended, fallbacks) reduction(min : min_condition)
+  tiled_corrected_gradients<with_diffusion>(
+      correction, y.x.data(), volume.data(), y.rho.data(), nl, tiles, n,
+      [&](long i, const CorrectedGradient<Dim>& g, [[maybe_unused]] const Vector& density_gradient) {
+        out[static_cast<std::size_t>(i)] = g;
+        if constexpr (with_diffusion) diffusion.set_density_gradient(i, density_gradient);
+      });
+  // The counters in particle order (sums and a minimum: the same at any thread count).
+  CorrectionCounters c;
   for (long i = 0; i < n; ++i) {
-    const std::span<const ParticleIndex> list(nl.indices.data() + nl.begin(i),
-                                              static_cast<std::size_t>(nl.end(i) - nl.begin(i)));
-    const CorrectedGradient<Dim> g = correction.at(y.x.col(i), list, y.x, volume);
-    out[static_cast<std::size_t>(i)] = g;
-    blended += g.safe_weight > 0.0 ? 1 : 0;
-    fallbacks += g.safe_weight >= 1.0 ? 1 : 0;
-    min_condition = std::min(min_condition, g.condition);
+    const CorrectedGradient<Dim>& g = out[static_cast<std::size_t>(i)];
+    c.blended += g.safe_weight > 0.0 ? 1 : 0;
+    c.fallbacks += g.safe_weight >= 1.0 ? 1 : 0;
+    c.min_condition = std::min(c.min_condition, g.condition);
   }
-  return {blended, fallbacks, min_condition};
+  return c;
 }
 
 /// The amplification of the gradient correction at every particle, for the time-step rule
@@ -235,8 +244,9 @@ class CorrectedSph final : public Formulation<Dim> {
       pressure_[i] = model_.eos.pressure(y.rho[i]);
     }
 
-    counters_ = compute_corrected_gradients(correction_, y, nl, volume_, gradient_, model_.moving_particles());
-    if constexpr (Diffusion) diffusion_.prepare(kernel_, y, nl, volume_, gradient_);
+    tiles_.update(nl, n);
+    counters_ =
+        compute_corrected_gradients(correction_, y, nl, tiles_, volume_, gradient_, model_.moving_particles(), diffusion_);
 
     // Velocity gradient (33), stress (2), continuity (31) (+ density diffusion when on).
 #pragma omp parallel for schedule(static)
@@ -329,6 +339,7 @@ class CorrectedSph final : public Formulation<Dim> {
   std::vector<Vector> weighted_shepard_;
   CorrectionCounters counters_;
   DensityDiffusionTerm<Dim, Diffusion> diffusion_;
+  TiledNeighbourList<kPairLanes> tiles_;  // of the last evaluation's list, for the correction sweep
 };
 
 /// Corrected SPH's registry entry (registry.hpp).

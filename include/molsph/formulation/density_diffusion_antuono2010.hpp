@@ -49,6 +49,7 @@
 #include "molsph/core/parameter_set.hpp"
 #include "molsph/correction/fallback_blend.hpp"
 #include "molsph/correction/gradient_correction.hpp"
+#include "molsph/correction/tiled_gradient_correction.hpp"
 #include "molsph/neighbour/neighbour_list.hpp"
 #include "molsph/neighbour/neighbour_tiles.hpp"
 #include "molsph/physics/sph_model.hpp"
@@ -93,8 +94,11 @@ class DensityDiffusionAntuono2010 {
   [[nodiscard]] double eta2() const { return eta2_; }
 
   /// <grad rho>^L_i = sum_j V_j (rho_j - rho_i) G_ij for every particle, from the corrected
-  /// gradients of the last pass (`corrected[i](W_ij, grad_i W_ij)` = G_ij). Must run before the
-  /// pair loop, which reads the gradient of both particles of a pair.
+  /// gradients of the last pass (`corrected[i](W_ij, grad_i W_ij)` = G_ij), pair by pair. Must run
+  /// before the pair loop, which reads the gradient of both particles of a pair. The formulations
+  /// compute the same sums in the tiled correction sweep (tiled_gradient_correction.hpp) and store
+  /// them with set_density_gradient(); this is the plain statement of the sum, the reference the
+  /// tests hold that sweep to.
   template <class Kernel, class State>
   void prepare(const Kernel& kernel, const State& y, const NeighbourList& nl, const Eigen::VectorXd& volume,
                const std::vector<CorrectedGradient<Dim>>& corrected) {
@@ -148,20 +152,13 @@ struct NoDensityDiffusion {
 };
 
 /// The term with its own gradient correction, for a formulation that has no corrected gradient
-/// of its own (standard SPH): the correction pass runs only when the term is on.
-///
-/// One tiled pass (neighbour_tiles.hpp, issue 13 item 1) sums, per particle in SIMD lanes, both
-/// the correction's moments (GradientCorrection::at: S, grad S, P, m) and the density gradient's
-/// raw sums a_w = sum_j V_j (rho_j - rho_i) W_ij and a_g = sum_j V_j (rho_j - rho_i) grad_i W_ij;
-/// the correction is linear in (W, grad W) (CorrectedGradient: G_ij = (A/S) grad W - W A grad S / S^2),
-/// so <grad rho>^L_i = (A/S) a_g - a_w (A grad S / S^2), the same sum as
-/// DensityDiffusionAntuono2010::prepare's with the matrix applied once instead of per pair (equal
-/// to round-off). The padding of a lane past its own list is masked: the self pair has W(0) != 0.
+/// of its own (standard SPH): the correction pass runs only when the term is on, as one tiled
+/// sweep that computes each particle's correction and <grad rho>^L_i together
+/// (correction/tiled_gradient_correction.hpp; the same values as prepare() above, to round-off).
 template <int Dim, class Kernel>
 class DensityDiffusionWithCorrection {
  public:
   using Vector = Eigen::Matrix<double, Dim, 1>;
-  using Matrix = Eigen::Matrix<double, Dim, Dim>;
 
   DensityDiffusionWithCorrection(const DensityDiffusionParameters& p, const FallbackBlendParameters& blend,
                                  const SphModel<Dim>& model)
@@ -174,76 +171,10 @@ class DensityDiffusionWithCorrection {
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) volume_[i] = model.mass[i] / y.rho[i];
     const long moving = std::min(n, model.moving_particles());  // the walls' gradients are not used
-    const double* const x_all = y.x.data();
-    const double* const rho_all = y.rho.data();
-    const double* const volume_all = volume_.data();
-    const Kernel kernel_all = correction_.kernel();
-    tiles.for_each(moving, [&](const NeighbourTile<L>& t) {
-      const double* __restrict const x = x_all;
-      const double* __restrict const rho = rho_all;
-      const double* __restrict const volume = volume_all;
-      const Kernel kernel = kernel_all;  // a local copy: loads through the closure do not vectorise
-      double xi[Dim][L], rhoi[L], count[L];
-      double s[L], gs[Dim][L], pm[Dim * Dim][L], fm[Dim][L], aw[L], ag[Dim][L];
-      load_lanes<Dim>(t, x, xi);
-      for (int l = 0; l < L; ++l) {
-        const long i = t.i[l];
-        rhoi[l] = rho[i];
-        count[l] = static_cast<double>(nl.end(i) - nl.begin(i));
-        s[l] = 0.0;
-        aw[l] = 0.0;
-        for (int a = 0; a < Dim; ++a) {
-          gs[a][l] = fm[a][l] = ag[a][l] = 0.0;
-          for (int b = 0; b < Dim; ++b) pm[Dim * a + b][l] = 0.0;
-        }
-      }
-      for (int st = 0; st < t.width; ++st) {
-        const ParticleIndex* const js = t.j + st * L;
-        const double step = static_cast<double>(st);
-#pragma omp simd
-        for (int l = 0; l < L; ++l) {
-          const long j = js[l];
-          double d[Dim];  // r_j - x_i
-#pragma GCC unroll 3
-          for (int k = 0; k < Dim; ++k) d[k] = x[Dim * j + k] - xi[k][l];
-          double r2 = d[0] * d[0];
-#pragma GCC unroll 3
-          for (int k = 1; k < Dim; ++k) r2 += d[k] * d[k];
-          const double r = std::sqrt(r2);
-          const double vj = (step < count[l] ? 1.0 : 0.0) * volume[j];  // the padding adds zeros
-          const double w = kernel.value(r);
-          const double gf = kernel.gradient_factor(r);
-          const double vw = vj * w, vdr = vj * (rho[j] - rhoi[l]);
-          s[l] += vw;
-          aw[l] += vdr * w;
-          double vgrad[Dim];  // V_j grad_x W(x - r_j)
-#pragma GCC unroll 3
-          for (int a = 0; a < Dim; ++a) vgrad[a] = vj * (-gf * d[a]);
-#pragma GCC unroll 3
-          for (int a = 0; a < Dim; ++a) gs[a][l] += vgrad[a];
-#pragma GCC unroll 3
-          for (int a = 0; a < Dim; ++a) fm[a][l] += vw * d[a];
-#pragma GCC unroll 3
-          for (int a = 0; a < Dim; ++a) ag[a][l] += vdr * (-gf * d[a]);
-#pragma GCC unroll 9
-          for (int ab = 0; ab < Dim * Dim; ++ab) pm[ab][l] += vgrad[ab / Dim] * d[ab % Dim];
-        }
-      }
-      for (int l = 0; l < t.lanes; ++l) {
-        ShepardKernel<Dim> shepard;
-        shepard.sum = s[l];
-        Matrix p;
-        Vector m, a_g;
-        for (int a = 0; a < Dim; ++a) {
-          shepard.sum_gradient[a] = gs[a][l];
-          m[a] = fm[a][l];
-          a_g[a] = ag[a][l];
-          for (int b = 0; b < Dim; ++b) p(a, b) = pm[Dim * a + b][l];
-        }
-        const CorrectedGradient<Dim> g = correction_.finish(shepard, p, m);
-        term_.set_density_gradient(t.first + l, g.scaled_correction * a_g - aw[l] * g.shepard_term);
-      }
-    });
+    tiled_corrected_gradients<true>(correction_, y.x.data(), volume_.data(), y.rho.data(), nl, tiles, moving,
+                                    [&](long i, const CorrectedGradient<Dim>&, const Vector& density_gradient) {
+                                      term_.set_density_gradient(i, density_gradient);
+                                    });
   }
 
   [[nodiscard]] const DensityDiffusionAntuono2010<Dim>& term() const { return term_; }

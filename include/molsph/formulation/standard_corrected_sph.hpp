@@ -129,8 +129,9 @@ class StandardCorrectedSph final : public Formulation<Dim> {
       viscosity_.particle(i, rho, model_.eos);
     }
 
-    counters_ = compute_corrected_gradients(correction_, y, nl, volume_, gradient_, model_.moving_particles());
-    if constexpr (Diffusion) diffusion_.prepare(kernel_, y, nl, volume_, gradient_);
+    tiles_.update(nl, n);
+    counters_ =
+        compute_corrected_gradients(correction_, y, nl, tiles_, volume_, gradient_, model_.moving_particles(), diffusion_);
 
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) {
@@ -193,6 +194,7 @@ class StandardCorrectedSph final : public Formulation<Dim> {
   std::vector<CorrectedGradient<Dim>> gradient_;
   CorrectionCounters counters_;
   DensityDiffusionTerm<Dim, Diffusion> diffusion_;
+  TiledNeighbourList<kPairLanes> tiles_;  // of the last evaluation's list, for the correction sweep
 };
 
 /// Standard-corrected SPH's registry entry (registry.hpp).
