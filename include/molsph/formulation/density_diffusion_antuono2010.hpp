@@ -178,7 +178,6 @@ class DensityDiffusionWithCorrection {
   }
 
   [[nodiscard]] const DensityDiffusionAntuono2010<Dim>& term() const { return term_; }
-  [[nodiscard]] const Eigen::VectorXd& volume() const { return volume_; }
 
  private:
   DensityDiffusionAntuono2010<Dim> term_;
