@@ -167,6 +167,28 @@ std::vector<long> locality_permutation(const Points<Dim>& x, double cell, Partic
   return perm;
 }
 
+void permute_values(const std::vector<long>& perm, int per_particle, double* data) {
+  const auto n = perm.size(), w = static_cast<std::size_t>(per_particle);
+  const std::vector<double> old(data, data + n * w);
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t c = 0; c < w; ++c) data[k * w + c] = old[static_cast<std::size_t>(perm[k]) * w + c];
+}
+
+template <int Dim>
+void permute_state(const StateLayout<Dim>& layout, const std::vector<long>& perm, double* y) {
+  if (static_cast<long>(perm.size()) != layout.particles)
+    throw InputError("particle permutation does not match the particle count");
+  // The three blocks, each particle-major (core/state_layout.hpp).
+  permute_values(perm, Dim, y + layout.offset(StateBlock::velocity));
+  permute_values(perm, Dim, y + layout.offset(StateBlock::position));
+  permute_values(perm, 1, y + layout.offset(StateBlock::density));
+}
+
+template <int Dim>
+void permute_masses(SphModel<Dim>& model, const std::vector<long>& perm) {
+  permute_values(perm, 1, model.mass.data());
+}
+
 template <int Dim>
 void permute_particles(SceneSetup<Dim>& s, const std::vector<long>& perm) {
   const long n = s.x.cols();
@@ -177,47 +199,10 @@ void permute_particles(SceneSetup<Dim>& s, const std::vector<long>& perm) {
     if (p < 0 || p >= n || seen[static_cast<std::size_t>(p)]) throw InputError("not a permutation of the particles");
     seen[static_cast<std::size_t>(p)] = 1;
   }
-  Points<Dim> x(Dim, n), v(Dim, n);
-  Eigen::VectorXd rho(n), mass(n);
-  for (long k = 0; k < n; ++k) {
-    const long p = perm[static_cast<std::size_t>(k)];
-    x.col(k) = s.x.col(p);
-    v.col(k) = s.v.col(p);
-    rho[k] = s.rho[p];
-    mass[k] = s.model->mass[p];
-  }
-  s.x = std::move(x);
-  s.v = std::move(v);
-  s.rho = std::move(rho);
-  s.model->mass = std::move(mass);
-}
-
-template <int Dim>
-void permute_state(const StateLayout<Dim>& layout, const std::vector<long>& perm, double* y) {
-  const long n = layout.particles;
-  if (static_cast<long>(perm.size()) != n) throw InputError("particle permutation does not match the particle count");
-  StateView<Dim> s(layout, y);
-  const Points<Dim> v = s.v, x = s.x;
-  const Eigen::VectorXd rho = s.rho;
-  for (long k = 0; k < n; ++k) {
-    const long p = perm[static_cast<std::size_t>(k)];
-    s.v.col(k) = v.col(p);
-    s.x.col(k) = x.col(p);
-    s.rho[k] = rho[p];
-  }
-}
-
-void permute_values(const std::vector<long>& perm, int per_particle, double* data) {
-  const auto n = perm.size(), w = static_cast<std::size_t>(per_particle);
-  const std::vector<double> old(data, data + n * w);
-  for (std::size_t k = 0; k < n; ++k)
-    for (std::size_t c = 0; c < w; ++c) data[k * w + c] = old[static_cast<std::size_t>(perm[k]) * w + c];
-}
-
-template <int Dim>
-void permute_masses(SphModel<Dim>& model, const std::vector<long>& perm) {
-  const Eigen::VectorXd mass = model.mass;
-  for (std::size_t k = 0; k < perm.size(); ++k) model.mass[static_cast<long>(k)] = mass[perm[k]];
+  permute_values(perm, Dim, s.x.data());  // Dim x n column-major: particle-major
+  permute_values(perm, Dim, s.v.data());
+  permute_values(perm, 1, s.rho.data());
+  permute_masses(*s.model, perm);
 }
 
 std::vector<long> permuted_ids(const std::vector<long>& ids, const std::vector<long>& perm) {
