@@ -10,6 +10,7 @@ option(MOLSPH_BUILD_TESTS "Build the Boost.Test suite" ON)
 option(MOLSPH_NATIVE "Optimise for the build machine (-march=native)" ON)
 option(MOLSPH_OPENMP "Parallelise the right-hand side with OpenMP" ON)
 option(MOLSPH_FUZZ "Build the libFuzzer target for the input parsers (clang)" OFF)
+option(MOLSPH_MPI "Distribute the right-hand side over MPI ranks (mpirun -n N molsph run ...) when MPI is found" ON)
 option(MOLSPH_PCH "Precompile the heavy third-party headers (Eigen, fmt, Boost.Test) per target" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -24,6 +25,17 @@ find_package(fmt 9 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 if(MOLSPH_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
+endif()
+# MPI is optional: without it (not found, or MOLSPH_MPI=OFF, as in the sanitizer preset) molsph
+# builds, tests and runs as a world of one rank (src/core/mpi_world.cpp).
+set(MOLSPH_HAVE_MPI OFF)
+if(MOLSPH_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(MOLSPH_HAVE_MPI ON)
+  else()
+    message(STATUS "MPI not found: molsph runs on one rank (install libopenmpi-dev for mpirun)")
+  endif()
 endif()
 
 # Python with matplotlib for the experiments' figures: Debian's interpreter, never the first on PATH.
@@ -64,7 +76,11 @@ target_link_libraries(molsph_core
   PUBLIC SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunnonlinsolfixedpoint Eigen3::Eigen nanoflann::nanoflann
          fmt::fmt tomlplusplus::tomlplusplus molsph_flags
          $<$<BOOL:${MOLSPH_OPENMP}>:OpenMP::OpenMP_CXX>
-  PRIVATE molsph_warnings)
+  PRIVATE molsph_warnings $<$<BOOL:${MOLSPH_HAVE_MPI}>:MPI::MPI_CXX>)
+# Only the one file that talks to MPI sees its headers (core/mpi_world.hpp).
+if(MOLSPH_HAVE_MPI)
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/mpi_world.cpp PROPERTIES COMPILE_DEFINITIONS MOLSPH_HAVE_MPI)
+endif()
 target_compile_definitions(molsph_core PUBLIC
   MOLSPH_VERSION="${PROJECT_VERSION}"
   MOLSPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

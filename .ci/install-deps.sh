@@ -6,6 +6,7 @@ packages=(
   libsundials-dev libeigen3-dev libnanoflann-dev libboost-test-dev libfmt-dev libtomlplusplus-dev
   python3-numpy python3-matplotlib python3-vtk9
   python3-pysph   # the peer code of experiments/08_pysph_comparison
+  openmpi-bin libopenmpi-dev   # mpirun -n N molsph run ... (optional at build time: CMake option MOLSPH_MPI)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -8,6 +8,10 @@ target_link_libraries(molsph_tests PRIVATE molsph_core molsph_warnings Boost::un
 target_compile_definitions(molsph_tests PRIVATE BOOST_TEST_DYN_LINK
   MOLSPH_BINARY="$<TARGET_FILE:molsph>" MOLSPH_PYTHON="${MOLSPH_PYTHON}")
 add_dependencies(molsph_tests molsph)
+# The rank suite (driver/ranks_test.cpp) runs `mpirun -n N molsph` when molsph has MPI.
+if(MOLSPH_HAVE_MPI)
+  target_compile_definitions(molsph_tests PRIVATE MOLSPH_TEST_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 # The test runner's own code (the checks, not the library it tests) at another optimisation level:
 # the sanitizers preset sets -O1. Its translation units were two thirds of that preset's compile
 # time (about 500 of 890 s on two cores); one measured (scene/dam_break_runs_test.cpp, without the
@@ -91,6 +95,9 @@ set_tests_properties(corrected_drop_runs_corrected corrected_drop_runs_standard_
 set_tests_properties(resume runaway_guard energy_rate dam_break_dummy_walls sigkill_leaves_whole_files
   hostile_signals_late dam_break_wall_viscosity hydrostatic_column_corrected hydrostatic_column_corrected_dummy_walls
   dam_break_particle_shifting PROPERTIES COST 100)
+
+# Label `mpi` (ctest -L mpi): the runs on several ranks, or, without MPI, the refusal of them.
+set_tests_properties(ranks PROPERTIES LABELS mpi)
 
 # Byte-for-byte references written by the release preset's build (golden/golden_outputs_test.cpp):
 # other flags (the sanitizer preset has no -march=native, hence no FMA contraction) give other

@@ -22,6 +22,7 @@
 
 #include "molsph/core/build_info.hpp"
 #include "molsph/core/error.hpp"
+#include "molsph/core/mpi_world.hpp"
 #include "molsph/driver/run.hpp"
 #include "molsph/driver/run_command_line.hpp"
 #include "molsph/driver/run_option_table.hpp"
@@ -97,6 +98,7 @@ int list_command(const std::vector<std::string>& args, const std::string& usage_
 /// The run's last lines. The run's outcome is in its files and exit status: a reader that has
 /// gone (a closed pipe, SIGPIPE ignored for run and resume) must not change it.
 void report(const std::string& line, const std::string& message) {
+  if (mpi::rank() != 0) return;  // on several ranks, rank 0 speaks for the run
   try {
     fmt::print("{}\n", line);
     std::fflush(stdout);
@@ -146,9 +148,21 @@ int resume_command(const std::vector<std::string>& args) {
   return exit_status(r);
 }
 
+/// The command's exit status; errors reported on stderr.
+int dispatch(const std::vector<std::string>& args, const std::string& command_line);
+
+/// An error line, from rank 0 only for bad input (every rank refuses it alike); from another
+/// rank with its number.
+void report_error(const std::string& text, bool same_on_every_rank) {
+  if (mpi::rank() != 0 && same_on_every_rank) return;
+  const std::string who = mpi::rank() == 0 ? "molsph" : fmt::format("molsph (rank {})", mpi::rank());
+  std::fputs(fmt::format("{}: {}\n", who, escaped_line(text)).c_str(), stderr);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  const mpi::Session session(argc, argv);
   // A closed stdin, stdout or stderr would hand its number to the next file opened (an output
   // file would then receive the status line): keep them open, on /dev/null.
   for (int fd = 0; fd <= 2; ++fd)
@@ -164,6 +178,23 @@ int main(int argc, char** argv) {
   if (!args.empty() && (args[0] == "run" || args[0] == "resume")) std::signal(SIGPIPE, SIG_IGN);
   std::string command_line = "molsph";
   for (const auto& a : args) command_line += " " + a;
+  const int status = dispatch(args, command_line);
+  // On several ranks, input refused on one rank may have left the others waiting for it (a
+  // checkpoint one rank could not read): end them all with the same status.
+  if (status == 2 && mpi::size() > 1) mpi::abort(status);
+  return status;
+}
+
+namespace {
+
+int dispatch(const std::vector<std::string>& args, const std::string& command_line) {
+  if (mpi::launcher_size() > 1 && !mpi::built_with_mpi()) {
+    report_error(fmt::format("error: started on {} ranks, but this molsph was built without MPI (CMake option "
+                             "MOLSPH_MPI=OFF, or no MPI found at configure time)",
+                             mpi::launcher_size()),
+                 true);
+    return 2;
+  }
   try {
     if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
       fmt::print("{}", usage());
@@ -179,14 +210,16 @@ int main(int argc, char** argv) {
     throw InputError(fmt::format("unknown command '{}' (use list, run or resume)", args[0]));
   } catch (const InputError& e) {
     // fputs, not fmt::print: with SIGPIPE ignored a closed stderr must not throw from here.
-    std::fputs(fmt::format("molsph: error: {}\n", escaped_line(e.what())).c_str(), stderr);
+    report_error(fmt::format("error: {}", e.what()), true);
     return 2;
   } catch (const std::bad_alloc&) {
     // Before the output folder exists (a run that ran out of memory later says so in its summary).
-    std::fputs("molsph: error: out of memory (std::bad_alloc) setting up the run\n", stderr);
-    return 1;
+    report_error("error: out of memory (std::bad_alloc) setting up the run", false);
+    return mpi::size() > 1 ? (mpi::abort(1), 1) : 1;
   } catch (const std::exception& e) {
-    std::fputs(fmt::format("molsph: internal error: {}\n", escaped_line(e.what())).c_str(), stderr);
-    return 1;
+    report_error(fmt::format("internal error: {}", e.what()), false);
+    return mpi::size() > 1 ? (mpi::abort(1), 1) : 1;
   }
 }
+
+}  // namespace

@@ -21,6 +21,8 @@
 
 #include "molsph/core/build_info.hpp"
 #include "molsph/core/error.hpp"
+#include "molsph/core/mpi_world.hpp"
+#include "molsph/system/distributed_rhs.hpp"
 #include "molsph/system/make_system.hpp"
 #include "molsph/core/sundials_handles.hpp"
 #include "molsph/diagnostics/pressure_probe.hpp"
@@ -44,6 +46,20 @@
 namespace molsph {
 namespace {
 
+/// What a run on several ranks cannot do yet (issue 15's first stage; refused with exit 2 on
+/// every rank, before anything is written).
+void require_distributable(const RunOptions& o, const ParameterSet& params) {
+  if (o.formulation != "standard")
+    throw InputError(fmt::format("--formulation {} does not run on {} ranks yet: only standard SPH is distributed "
+                                 "(the corrected formulations' time-step rule and correction counters are not); "
+                                 "run it on one rank",
+                                 o.formulation, mpi::size()));
+  if (const long k = params.integer("resort_every"); k > 0)
+    throw InputError(fmt::format("resort_every = {} does not run on {} ranks: each rank owns a fixed block of the "
+                                 "particle numbering; use resort_every = 0 or one rank",
+                                 k, mpi::size()));
+}
+
 /// The run of a D-dimensional scene (run_from dispatches on the scene's dimension).
 template <int D>
 RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D>& scene,
@@ -60,7 +76,7 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
   // More threads than the hardware runs only slow the run down (and libgomp aborts when it
   // cannot create them); results do not depend on the count (core/parallel.hpp).
   const int threads = std::min(o.threads, hardware_threads());
-  if (threads < o.threads && !o.quiet)
+  if (threads < o.threads && !o.quiet && mpi::rank() == 0)
     std::fputs(fmt::format("molsph: note: --threads {} capped at the {} hardware threads of this machine\n",
                            o.threads, threads).c_str(),
                stderr);  // fputs: a closed stderr must not end the run
@@ -100,6 +116,25 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
   // The system is composed afresh when resort_every re-numbers the particles (below).
   std::unique_ptr<SphSystem<D>> composed = make_system(setup, choices, params);
   SphSystem<D>* system = composed.get();
+  // Under `mpirun -n N`, N > 1: rank 0 integrates through a DistributedSphSystem, the other ranks
+  // evaluate their particles' right-hand sides until it is done (system/distributed_rhs.hpp).
+  const int ranks = mpi::size();
+  std::unique_ptr<DistributedSphSystem<D>> distributed;
+  if (ranks > 1) {
+    require_distributable(o, params);
+    auto slice = std::make_unique<RankSlice<D>>(setup, *system, choices, params, mpi::rank(), ranks);
+    if (mpi::rank() != 0) {
+      serve_right_hand_sides(*slice, system->size());
+      RunResult worker;
+      worker.status = "ok";
+      return worker;
+    }
+    distributed = std::make_unique<DistributedSphSystem<D>>(*system, std::move(slice));
+  }
+  OdeSystem& integrated = distributed ? static_cast<OdeSystem&>(*distributed) : *system;
+  const auto neighbour_builds = [&] {
+    return distributed ? distributed->slice().neighbour_builds() : system->neighbour_lists().builds();
+  };
   // dE/dt at each output, for scenes that report it: a second formulation of its own, so the
   // integration, its counters and its neighbour lists are those of a run without it.
   std::unique_ptr<EnergyRateProbe<D>> energy_probe =
@@ -156,7 +191,7 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
       throw InputError(fmt::format("checkpoint '{}' is corrupt: its state fails the check: {}",
                                    checkpoint_path.string(), e.what()));
     }
-    integrator->resume(*system, from->t, y, step, from->integrator_state);
+    integrator->resume(integrated, from->t, y, step, from->integrator_state);
     system->restore_rhs_evaluations(from->rhs_evaluations);
     system->restore_neighbour_lists(from->neighbour_builds, from->neighbour_reference);
   }
@@ -214,9 +249,10 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
         .add("layout", setup.layout_note)
         .add("neighbour_search", system->neighbour_lists().search().name())
         .add("neighbour_skin", o.neighbour_skin)
-        .add("neighbour_builds", system->neighbour_lists().builds())
+        .add("neighbour_builds", neighbour_builds())
         .add("particle_resorts", resorts)
         .add("threads", static_cast<long>(threads))
+        .add("ranks", static_cast<long>(ranks))
         .add("command_line", o.command_line)
         .add("git_commit", molsph::git_commit())
         .add("molsph_version", MOLSPH_VERSION)
@@ -276,7 +312,7 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
     c.t_end = t_end;
     c.next_output = next_output;
     c.rhs_evaluations = system->rhs_evaluations();
-    c.neighbour_builds = system->neighbour_lists().builds();
+    c.neighbour_builds = neighbour_builds();
     const auto& reference = system->neighbour_lists().reference_positions();
     c.neighbour_reference.assign(reference.data(), reference.data() + reference.size());
     c.ids = ids;
@@ -379,7 +415,7 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
     const long first = from ? from->next_output : 1;
     if (!from) {
       system->check_state(0.0, y.data());
-      integrator->initialize(*system, 0.0, y, step);
+      integrator->initialize(integrated, 0.0, y, step);
       record(0.0);
     }
     for (long k = first; output_time(k - 1) < t_end; ++k) {

@@ -97,7 +97,6 @@ class SphSystem final : public OdeSystem {
                                  double cfl) const override {
     const ConstStateView<Dim> y(layout_, y_data);
     const ConstStateView<Dim> dydt(layout_, ydot_data);
-    const double h = model_->h;
     if (walls_) {
       // The amplification of the operators with the walls in the sums; the fluid's rows are
       // the first ones.
@@ -112,6 +111,15 @@ class SphSystem final : public OdeSystem {
       if (formulation_->signal_amplification(y, neighbours_.update(y.x), amplification_))
         return amplified_stable_dt(y, dydt, cfl);
     }
+    return unamplified_stable_dt(y_data, ydot_data, cfl);
+  }
+
+  /// stable_dt with A_i = 1: the rule of a formulation without amplification (standard SPH),
+  /// which needs no neighbour list.
+  [[nodiscard]] double unamplified_stable_dt(const double* y_data, const double* ydot_data, double cfl) const {
+    const ConstStateView<Dim> y(layout_, y_data);
+    const ConstStateView<Dim> dydt(layout_, ydot_data);
+    const double h = model_->h;
     // Per-block minima combined in block order. std::min(dt, x) keeps dt unless x < dt, so a
     // NaN candidate is skipped and, among equal candidates (+0 and -0), the first one stays:
     // the block-wise result is the serial loop's, bit for bit, at any thread count.
@@ -181,13 +189,15 @@ class SphSystem final : public OdeSystem {
     tol.rho.setConstant(atol_rho);
   }
 
- private:
+  /// Throws UnstableError naming the lowest particle with a non-finite state.
   static void require_finite(const ConstStateView<Dim>& y) {
     const long i = parallel::first_index(y.particles(), [&](long k) {
       return !y.v.col(k).allFinite() || !y.x.col(k).allFinite() || !std::isfinite(y.rho[k]);
     });
     if (i >= 0) throw UnstableError(fmt::format("particle {} has a non-finite state", i), i);
   }
+
+ private:
 
   std::shared_ptr<const SphModel<Dim>> model_;
   StateLayout<Dim> layout_;

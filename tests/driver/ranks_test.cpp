@@ -1,0 +1,129 @@
+// Runs on several MPI ranks (issue 15, first stage: system/distributed_rhs.hpp). What is
+// promised, and tested here through `mpirun -n N molsph run ...` (CTest label `mpi`):
+// - a run on N ranks writes the same final.csv and series.csv, byte for byte, as the same
+//   command line on one process: for the fixed-step integrators (modified Euler, rk4 at a CFL
+//   step, Verlet), for an adaptive one (its norms are rank 0's over the whole state), for both
+//   wall models, in 2-D and 3-D, and on 3 ranks (oversubscribed) as on 2;
+// - summary.json says how many ranks ran;
+// - what is not distributed yet is refused on every rank with exit 2 and nothing written;
+// - a build without MPI refuses a launcher's world of several ranks instead of running N
+//   copies of one serial run into the same folder.
+#include <boost/test/data/monomorphic.hpp>
+#include <boost/test/data/test_case.hpp>
+#include <boost/test/unit_test.hpp>
+
+#include <array>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "molsph_process.hpp"
+
+using namespace molsph_test;
+namespace bdata = boost::unit_test::data;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Runs a shell command, returns its exit status and its stdout and stderr.
+ProcessResult run_shell(const std::string& command) {
+  FILE* p = popen((command + " 2>&1").c_str(), "r");
+  if (!p) return {-1, "popen failed"};
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (const auto n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  const int rc = pclose(p);
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, out};
+}
+
+
+}  // namespace
+
+#ifdef MOLSPH_TEST_MPIEXEC
+namespace {
+/// `mpirun -n RANKS molsph ARGS`, one thread a rank. Root may run it (CI runs as root), and
+/// more ranks than cores are allowed (correctness runs, not timings).
+std::string fmt_command(int ranks, const std::string& args) {
+  return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 " +
+         std::string(MOLSPH_TEST_MPIEXEC) + " -n " + std::to_string(ranks) + " " + MOLSPH_BINARY + " " + args +
+         " --threads 1";
+}
+
+struct RankCase {
+  const char* name;
+  int ranks;
+  const char* args;  // the run, without --output
+};
+std::ostream& operator<<(std::ostream& os, const RankCase& c) { return os << c.name << " on " << c.ranks; }
+
+// The issue's cases (drop of 20000 particles with modified Euler and rk4; the flat dam break at
+// dx 0.04 to 0.5 s) and one of each other path: an adaptive method, Verlet, dummy walls (walls in
+// the sums: three supports of halo), 3-D, three ranks.
+const std::vector<RankCase> kRankCases = {
+    {"drop_20000_modified_euler", 2, "elliptical-drop --set particles=20000 --t-end 0.0005"},
+    {"drop_20000_rk4", 2, "elliptical-drop --set particles=20000 --t-end 0.0005 --integrator rk4 --cfl 0.3"},
+    {"dam_break_dx_0.04", 2, "dam-break --set dx=0.04 --t-end 0.5"},
+    {"drop_dormand_prince", 2, "elliptical-drop --integrator dormand-prince --rtol 1e-6 --t-end 0.004"},
+    {"drop_verlet", 2, "elliptical-drop --integrator verlet --t-end 0.004"},
+    {"dam_break_dummy_walls", 2, "dam-break --set dx=0.04 --set walls=dummy --t-end 0.2"},
+    {"ellipsoidal_drop_3d", 2, "ellipsoidal-drop --set particles=4000 --t-end 0.001"},
+    {"drop_three_ranks", 3, "elliptical-drop --t-end 0.004"},
+};
+}  // namespace
+#endif
+
+BOOST_AUTO_TEST_SUITE(ranks)
+
+#ifdef MOLSPH_TEST_MPIEXEC
+BOOST_DATA_TEST_CASE(ranks_write_the_serial_run_byte_for_byte, bdata::make(kRankCases), c) {
+  const fs::path serial = fresh_dir(std::string("ranks_serial_") + c.name);
+  const fs::path parallel = fresh_dir(std::string("ranks_parallel_") + c.name);
+  const ProcessResult one = run_molsph(std::string("run ") + c.args + " --quiet --threads 1 --output " + serial.string());
+  BOOST_REQUIRE_MESSAGE(one.status == 0, one.output);
+  const ProcessResult many = run_shell(fmt_command(c.ranks, std::string("run ") + c.args + " --quiet --output " +
+                                                                parallel.string()));
+  BOOST_REQUIRE_MESSAGE(many.status == 0, many.output);
+  BOOST_TEST(read_file(parallel / "final.csv") == read_file(serial / "final.csv"));
+  BOOST_TEST(read_file(parallel / "series.csv") == read_file(serial / "series.csv"));
+  BOOST_TEST(json_value(read_file(parallel / "summary.json"), "ranks") == std::to_string(c.ranks));
+  BOOST_TEST(json_value(read_file(serial / "summary.json"), "ranks") == "1");
+  // One status line, from rank 0.
+  std::size_t lines = 0;
+  for (std::size_t at = many.output.find("ok: "); at != std::string::npos; at = many.output.find("ok: ", at + 1))
+    ++lines;
+  BOOST_TEST(lines == 1u, many.output);
+  fs::remove_all(serial);
+  fs::remove_all(parallel);
+}
+
+BOOST_AUTO_TEST_CASE(what_is_not_distributed_is_refused_on_every_rank) {
+  const fs::path out = fresh_dir("ranks_refused");
+  for (const char* args : {"elliptical-drop --formulation corrected", "elliptical-drop --formulation standard-corrected",
+                           "elliptical-drop --set resort_every=2"}) {
+    const ProcessResult r = run_shell(fmt_command(2, std::string("run ") + args + " --quiet --output " + out.string()));
+    BOOST_TEST(r.status == 2, args << ": " << r.output);
+    BOOST_TEST(r.output.find("does not run on 2 ranks") != std::string::npos, r.output);
+    BOOST_TEST(!fs::exists(out), args);
+  }
+}
+
+#else  // a build without MPI
+
+BOOST_AUTO_TEST_CASE(a_build_without_mpi_refuses_several_ranks) {
+  const fs::path out = fresh_dir("ranks_without_mpi");
+  // What mpirun -n 2 sets for each process it starts: two serial copies would share the folder.
+  const ProcessResult r = run_shell("OMPI_COMM_WORLD_SIZE=2 " + std::string(MOLSPH_BINARY) +
+                                    " run elliptical-drop --quiet --output " + out.string());
+  BOOST_TEST(r.status == 2, r.output);
+  BOOST_TEST(r.output.find("built without MPI") != std::string::npos, r.output);
+  BOOST_TEST(!fs::exists(out));
+  // One rank (or no launcher) runs as always.
+  const ProcessResult one = run_shell("OMPI_COMM_WORLD_SIZE=1 " + std::string(MOLSPH_BINARY) +
+                                      " run elliptical-drop --t-end 0.0004 --quiet --output " + out.string());
+  BOOST_TEST(one.status == 0, one.output);
+  fs::remove_all(out);
+}
+
+#endif
+
+BOOST_AUTO_TEST_SUITE_END()
