@@ -34,7 +34,10 @@ foreach(src ${MOLSPH_TEST_SOURCES})
   file(STRINGS ${src} suites REGEX "^BOOST_AUTO_TEST_SUITE\\(")
   foreach(line ${suites})
     string(REGEX REPLACE "^BOOST_AUTO_TEST_SUITE\\(([A-Za-z0-9_]+).*" "\\1" suite "${line}")
-    add_test(NAME ${suite} COMMAND molsph_tests --run_test=${suite} --log_level=message)
+    # A suite opened in two #if branches of one file (driver/ranks_test.cpp) is one test.
+    if(NOT TEST ${suite})
+      add_test(NAME ${suite} COMMAND molsph_tests --run_test=${suite} --log_level=message)
+    endif()
   endforeach()
 endforeach()
 
@@ -96,8 +99,12 @@ set_tests_properties(resume runaway_guard energy_rate dam_break_dummy_walls sigk
   hostile_signals_late dam_break_wall_viscosity hydrostatic_column_corrected hydrostatic_column_corrected_dummy_walls
   dam_break_particle_shifting PROPERTIES COST 100)
 
-# Label `mpi` (ctest -L mpi): the runs on several ranks, or, without MPI, the refusal of them.
-set_tests_properties(ranks PROPERTIES LABELS mpi)
+# Label `mpi` (ctest -L mpi): the runs on several ranks, or, without MPI, the refusal of them
+# (ranks_resume has nothing to run without MPI).
+set_tests_properties(ranks ranks_resume PROPERTIES LABELS mpi)
+if(NOT MOLSPH_HAVE_MPI)
+  set_tests_properties(ranks_resume PROPERTIES DISABLED TRUE)
+endif()
 
 # Byte-for-byte references written by the release preset's build (golden/golden_outputs_test.cpp):
 # other flags (the sanitizer preset has no -march=native, hence no FMA contraction) give other

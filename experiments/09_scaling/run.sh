@@ -6,7 +6,8 @@
 # log into out/ and plots out/scaling.png, out/order.png. --quick (CI): N up to 1.6e4, under a
 # minute; then three_d.py (3-D: the ellipsoidal drop from 1e4 to 1e6 particles and SPHERIC test 2
 # at dx 0.04-0.01, out/three_d.csv) and resort.py (a shuffled start with and without re-numbering
-# during the run, out/resort.csv). The full run takes about 20 minutes on 2 cores.
+# during the run, out/resort.csv) and ranks.py (runs on 2 MPI ranks against one process and 2
+# threads, strong and weak, out/ranks.csv). The full run takes about 25 minutes on 2 cores.
 #   experiments/09_scaling/run.sh [--quick]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -38,3 +39,8 @@ MOLSPH=${MOLSPH:-$root/build/release/molsph} /usr/bin/python3 "$here/three_d.py"
 # resort_every, and the dam break with it, through molsph (out/resort.csv).
 MOLSPH=${MOLSPH:-$root/build/release/molsph} /usr/bin/python3 "$here/resort.py" --out "$out" "${mode[@]}" 2>&1 |
   tee "$out/resort.log"
+# Runs on MPI ranks (issue 15, first stage): strong and weak scaling on 2 loopback ranks, the
+# communication per evaluation and the halo (out/ranks.csv); says so and measures nothing
+# without mpirun.
+MOLSPH=${MOLSPH:-$root/build/release/molsph} /usr/bin/python3 "$here/ranks.py" --out "$out" "${mode[@]}" 2>&1 |
+  tee "$out/ranks.log"

@@ -48,6 +48,8 @@ usage:
                                    JSON object, for scripts
   molsph run SCENE [options]       run a scene
   molsph run SCENE --help          the scene's --set keys with defaults and meaning
+  mpirun -n N molsph run SCENE ... the same run on N MPI ranks, the same outputs byte for byte
+                                   (a build with MPI; README, "Several ranks")
   molsph resume DIR {}
                                    continue the run in DIR from DIR/checkpoint to its t_end
   molsph --version

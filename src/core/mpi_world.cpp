@@ -35,6 +35,7 @@ constexpr int kMessageBytes = 480;
 struct OutcomeRecord {
   int code;
   long particle;
+  double seconds;
   char message[kMessageBytes];
 };
 #endif
@@ -120,12 +121,13 @@ std::vector<Outcome> gather_outcomes(const Outcome& mine) {
   OutcomeRecord r{};
   r.code = mine.code;
   r.particle = mine.particle;
+  r.seconds = mine.seconds;
   std::strncpy(r.message, mine.message.c_str(), kMessageBytes - 1);
   std::vector<OutcomeRecord> all(world_rank == 0 ? static_cast<std::size_t>(world_size) : 0);
   MPI_Gather(&r, static_cast<int>(sizeof r), MPI_BYTE, all.data(), static_cast<int>(sizeof r), MPI_BYTE, 0,
              MPI_COMM_WORLD);
   std::vector<Outcome> out;
-  for (const auto& a : all) out.push_back({a.code, a.particle, std::string(a.message)});
+  for (const auto& a : all) out.push_back({a.code, a.particle, std::string(a.message), a.seconds});
   return out;
 }
 #else

@@ -48,12 +48,7 @@ namespace {
 
 /// What a run on several ranks cannot do yet (issue 15's first stage; refused with exit 2 on
 /// every rank, before anything is written).
-void require_distributable(const RunOptions& o, const ParameterSet& params) {
-  if (o.formulation != "standard")
-    throw InputError(fmt::format("--formulation {} does not run on {} ranks yet: only standard SPH is distributed "
-                                 "(the corrected formulations' time-step rule and correction counters are not); "
-                                 "run it on one rank",
-                                 o.formulation, mpi::size()));
+void require_distributable(const ParameterSet& params) {
   if (const long k = params.integer("resort_every"); k > 0)
     throw InputError(fmt::format("resort_every = {} does not run on {} ranks: each rank owns a fixed block of the "
                                  "particle numbering; use resort_every = 0 or one rank",
@@ -121,7 +116,7 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
   const int ranks = mpi::size();
   std::unique_ptr<DistributedSphSystem<D>> distributed;
   if (ranks > 1) {
-    require_distributable(o, params);
+    require_distributable(params);
     auto slice = std::make_unique<RankSlice<D>>(setup, *system, choices, params, mpi::rank(), ranks);
     if (mpi::rank() != 0) {
       serve_right_hand_sides(*slice, system->size());
@@ -237,6 +232,11 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
     if (from) j.add("resumed_at", from->t);
     if (failed_particle >= 0) j.add("failed_particle", failed_particle);  // the scene's id
     if (std::isfinite(t_failed)) j.add("t_failed", t_failed);
+    if (distributed)  // rank 0's share: its block with the halo, and how often the halo was re-selected
+      j.add("rank0_local_particles", distributed->slice().local_particles())
+          .add("rank0_halo_selections", distributed->slice().halo_selections())
+          .add("rank_rebalances", distributed->rebalances())
+          .add("rank0_particles", distributed->slice().end() - distributed->slice().begin());
     if (guard.limits().enabled)
       j.add("largest_energy_rise", guard.largest_energy_rise())
           .add("energy_scale", guard.scale().value)
@@ -278,14 +278,22 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
   // ParaView files, fluid and setup.boundary particles; a resumed run keeps those written before.
   VtkWriter vtk(o.output, o.vtk, from ? from->vtk_files : std::vector<std::pair<double, std::string>>{});
 
+  std::vector<double> interaction;  // the energy probe's input on several ranks
   auto record = [&](double t) {
     const ConstStateView<D> s(system->layout(), y.data());
     std::vector<double> row = {t};
-    const double energy_rate = energy_probe ? energy_probe->measure(*system, t, y.data()) : std::nan("");
+    double energy_rate = std::nan("");
+    if (energy_probe && distributed) {
+      interaction.resize(static_cast<std::size_t>(system->size()));
+      distributed->interaction_derivative(t, y.data(), interaction.data());
+      energy_rate = energy_probe->rate(*system, t, y.data(), interaction.data());
+    } else if (energy_probe) {
+      energy_rate = energy_probe->measure(*system, t, y.data());
+    }
     for (double v : diag.measure(t, s, energy_rate)) row.push_back(v);
     for (double v : probes.measure(s)) row.push_back(v);
     vtk.write(t, s, *setup.model, setup.boundary, &ids);
-    for (double v : system->formulation().counters()) row.push_back(v);
+    for (double v : distributed ? distributed->counters() : system->formulation().counters()) row.push_back(v);
     const IntegratorStats st = integrator->stats();
     row.push_back(static_cast<double>(st.steps));
     row.push_back(static_cast<double>(system->rhs_evaluations()));

@@ -2,8 +2,11 @@
 // promised, and tested here through `mpirun -n N molsph run ...` (CTest label `mpi`):
 // - a run on N ranks writes the same final.csv and series.csv, byte for byte, as the same
 //   command line on one process: for the fixed-step integrators (modified Euler, rk4 at a CFL
-//   step, Verlet), for an adaptive one (its norms are rank 0's over the whole state), for both
-//   wall models, in 2-D and 3-D, and on 3 ranks (oversubscribed) as on 2;
+//   step, Verlet), for an adaptive one (its norms are rank 0's over the whole state), for every
+//   formulation (the corrected ones' step rule and counters, series.csv), for both wall models
+//   (the dam break's energy-rate column), in 2-D and 3-D, and on 3 ranks (oversubscribed) as on 2;
+// - a run stopped on 2 ranks (wall-time limit, SIGTERM to mpirun) resumes on 2 ranks or on one
+//   to the uninterrupted run's bytes;
 // - summary.json says how many ranks ran;
 // - what is not distributed yet is refused on every rank with exit 2 and nothing written;
 // - a build without MPI refuses a launcher's world of several ranks instead of running N
@@ -41,12 +44,11 @@ ProcessResult run_shell(const std::string& command) {
 
 #ifdef MOLSPH_TEST_MPIEXEC
 namespace {
-/// `mpirun -n RANKS molsph ARGS`, one thread a rank. Root may run it (CI runs as root), and
-/// more ranks than cores are allowed (correctness runs, not timings).
+/// `mpirun -n RANKS molsph ARGS`. Root may run it (CI runs as root), and more ranks than cores
+/// are allowed (correctness runs, not timings).
 std::string fmt_command(int ranks, const std::string& args) {
   return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 " +
-         std::string(MOLSPH_TEST_MPIEXEC) + " -n " + std::to_string(ranks) + " " + MOLSPH_BINARY + " " + args +
-         " --threads 1";
+         std::string(MOLSPH_TEST_MPIEXEC) + " -n " + std::to_string(ranks) + " " + MOLSPH_BINARY + " " + args;
 }
 
 struct RankCase {
@@ -68,20 +70,28 @@ const std::vector<RankCase> kRankCases = {
     {"dam_break_dummy_walls", 2, "dam-break --set dx=0.04 --set walls=dummy --t-end 0.2"},
     {"ellipsoidal_drop_3d", 2, "ellipsoidal-drop --set particles=4000 --t-end 0.001"},
     {"drop_three_ranks", 3, "elliptical-drop --t-end 0.004"},
+    // The corrected formulations: their step rule's amplification and their correction
+    // counters (series.csv) come from every rank's own particles.
+    {"drop_corrected", 2, "elliptical-drop --formulation corrected --t-end 0.002"},
+    {"drop_standard_corrected_three_ranks", 3, "elliptical-drop --formulation standard-corrected --t-end 0.002"},
+    {"dam_break_corrected_dummy_walls", 2,
+     "dam-break --formulation corrected --set dx=0.04 --set walls=dummy --t-end 0.1"},
+    {"dam_break_standard_corrected", 2, "dam-break --formulation standard-corrected --set dx=0.04 --t-end 0.1"},
+    {"ellipsoidal_drop_corrected_3d", 2, "ellipsoidal-drop --formulation corrected --set particles=4000 --t-end 0.0005"},
 };
 }  // namespace
 #endif
 
+#ifdef MOLSPH_TEST_MPIEXEC
 BOOST_AUTO_TEST_SUITE(ranks)
 
-#ifdef MOLSPH_TEST_MPIEXEC
 BOOST_DATA_TEST_CASE(ranks_write_the_serial_run_byte_for_byte, bdata::make(kRankCases), c) {
   const fs::path serial = fresh_dir(std::string("ranks_serial_") + c.name);
   const fs::path parallel = fresh_dir(std::string("ranks_parallel_") + c.name);
   const ProcessResult one = run_molsph(std::string("run ") + c.args + " --quiet --threads 1 --output " + serial.string());
   BOOST_REQUIRE_MESSAGE(one.status == 0, one.output);
-  const ProcessResult many = run_shell(fmt_command(c.ranks, std::string("run ") + c.args + " --quiet --output " +
-                                                                parallel.string()));
+  const ProcessResult many = run_shell(fmt_command(c.ranks, std::string("run ") + c.args +
+                                                                " --quiet --threads 1 --output " + parallel.string()));
   BOOST_REQUIRE_MESSAGE(many.status == 0, many.output);
   BOOST_TEST(read_file(parallel / "final.csv") == read_file(serial / "final.csv"));
   BOOST_TEST(read_file(parallel / "series.csv") == read_file(serial / "series.csv"));
@@ -96,10 +106,50 @@ BOOST_DATA_TEST_CASE(ranks_write_the_serial_run_byte_for_byte, bdata::make(kRank
   fs::remove_all(parallel);
 }
 
+BOOST_AUTO_TEST_SUITE_END()
+
+// Separate, so that CTest runs it beside the cases above.
+BOOST_AUTO_TEST_SUITE(ranks_resume)
+
+// A run on 2 ranks stopped by its wall-time limit (exit 3, a checkpoint) resumes on 2 ranks, and
+// on one process, to the uninterrupted one-process run's bytes; SIGTERM sent to mpirun (which
+// forwards it to every rank) ends the run interrupted with a checkpoint that resumes the same way.
+BOOST_AUTO_TEST_CASE(a_run_on_ranks_resumes_bit_for_bit) {
+  const std::string args = "run elliptical-drop --set particles=20000 --t-end 0.002 --vtk off --quiet --threads 1";
+  const fs::path reference = fresh_dir("ranks_resume_reference");
+  const ProcessResult whole = run_molsph(args + " --output " + reference.string());
+  BOOST_REQUIRE_MESSAGE(whole.status == 0, whole.output);
+  const std::string expected = read_file(reference / "final.csv");
+  for (const int resumed_on : {2, 1}) {
+    const fs::path out = fresh_dir("ranks_resume_" + std::to_string(resumed_on));
+    const ProcessResult stopped = run_shell(fmt_command(2, args + " --max-wall-seconds 1 --output " + out.string()));
+    BOOST_REQUIRE_MESSAGE(stopped.status == 3, stopped.output);
+    BOOST_TEST(json_value(read_file(out / "summary.json"), "status") == "\"interrupted\"");
+    BOOST_REQUIRE(fs::exists(out / "checkpoint"));
+    const std::string resume = "resume " + out.string() + " --quiet";
+    const ProcessResult done =
+        resumed_on == 1 ? run_molsph(resume) : run_shell(fmt_command(2, resume));
+    BOOST_REQUIRE_MESSAGE(done.status == 0, done.output);
+    BOOST_TEST(read_file(out / "final.csv") == expected, "resumed on " << resumed_on);
+    fs::remove_all(out);
+  }
+  // SIGTERM to mpirun, 2 s into the run (the whole run takes longer on 2 ranks, measured ~3 s).
+  const fs::path out = fresh_dir("ranks_resume_sigterm");
+  const ProcessResult killed = run_shell("(" + fmt_command(2, args + " --output " + out.string()) +
+                                         " & p=$!; sleep 2; kill -TERM $p; wait $p)");
+  BOOST_TEST_MESSAGE("mpirun after SIGTERM: exit " << killed.status);  // Open MPI's own status
+  BOOST_TEST(json_value(read_file(out / "summary.json"), "status") == "\"interrupted\"", killed.output);
+  BOOST_REQUIRE(fs::exists(out / "checkpoint"));
+  const ProcessResult done = run_shell(fmt_command(2, "resume " + out.string() + " --quiet"));
+  BOOST_REQUIRE_MESSAGE(done.status == 0, done.output);
+  BOOST_TEST(read_file(out / "final.csv") == expected);
+  fs::remove_all(out);
+  fs::remove_all(reference);
+}
+
 BOOST_AUTO_TEST_CASE(what_is_not_distributed_is_refused_on_every_rank) {
   const fs::path out = fresh_dir("ranks_refused");
-  for (const char* args : {"elliptical-drop --formulation corrected", "elliptical-drop --formulation standard-corrected",
-                           "elliptical-drop --set resort_every=2"}) {
+  for (const char* args : {"elliptical-drop --set resort_every=2", "dam-break --set resort_every=1"}) {
     const ProcessResult r = run_shell(fmt_command(2, std::string("run ") + args + " --quiet --output " + out.string()));
     BOOST_TEST(r.status == 2, args << ": " << r.output);
     BOOST_TEST(r.output.find("does not run on 2 ranks") != std::string::npos, r.output);
@@ -107,7 +157,11 @@ BOOST_AUTO_TEST_CASE(what_is_not_distributed_is_refused_on_every_rank) {
   }
 }
 
-#else  // a build without MPI
+BOOST_AUTO_TEST_SUITE_END()
+
+#else  // a build without MPI (ranks_resume is disabled in CTest there: tests/CMakeLists.txt)
+
+BOOST_AUTO_TEST_SUITE(ranks)
 
 BOOST_AUTO_TEST_CASE(a_build_without_mpi_refuses_several_ranks) {
   const fs::path out = fresh_dir("ranks_without_mpi");
@@ -124,6 +178,6 @@ BOOST_AUTO_TEST_CASE(a_build_without_mpi_refuses_several_ranks) {
   fs::remove_all(out);
 }
 
-#endif
-
 BOOST_AUTO_TEST_SUITE_END()
+
+#endif

@@ -34,7 +34,7 @@ class Session {
 [[noreturn]] void abort(int code);
 
 /// What rank 0 asks the other ranks to do next.
-enum class Command : int { rhs = 1, stop = 2 };
+enum class Command : int { rhs = 1, stop = 2, amplification = 3, interaction = 4, rebalance = 5 };
 
 /// Rank 0: announces the next command (with the time of an rhs evaluation).
 void send_command(Command c, double t);
@@ -54,6 +54,7 @@ struct Outcome {
   int code = 0;  // 0 ok, 1 unstable, 2 out of memory, 3 other error
   long particle = -1;
   std::string message;
+  double seconds = 0.0;  // the rank's time for the evaluation (load balance)
 };
 /// Gathers every rank's outcome onto rank 0 (on other ranks the result is empty).
 [[nodiscard]] std::vector<Outcome> gather_outcomes(const Outcome& mine);

@@ -136,7 +136,24 @@ struct CorrectionCounters {
   [[nodiscard]] std::vector<double> values() const {
     return {static_cast<double>(blended), static_cast<double>(fallbacks), min_condition};
   }
+  [[nodiscard]] static std::vector<CounterReduction> reductions() {
+    return {CounterReduction::sum, CounterReduction::sum, CounterReduction::min};
+  }
 };
+
+/// The counters of the corrected gradients of particles [begin, end), in particle order (sums
+/// and a minimum: the same at any thread count and over any split of the particles).
+template <int Dim>
+CorrectionCounters count_corrections(const std::vector<CorrectedGradient<Dim>>& gradients, long begin, long end) {
+  CorrectionCounters c;
+  for (long i = begin; i < end; ++i) {
+    const CorrectedGradient<Dim>& g = gradients[static_cast<std::size_t>(i)];
+    c.blended += g.safe_weight > 0.0 ? 1 : 0;
+    c.fallbacks += g.safe_weight >= 1.0 ? 1 : 0;
+    c.min_condition = std::min(c.min_condition, g.condition);
+  }
+  return c;
+}
 
 /// The kernel's own gradient as a CorrectedGradient (A = I, S = 1, no Shepard term): what wall
 /// particles inside the sums use (SphModel::moving). Their support is cut off behind the last wall
@@ -171,15 +188,7 @@ CorrectionCounters compute_corrected_gradients(const GradientCorrection<Dim, Ker
         out[static_cast<std::size_t>(i)] = g;
         if constexpr (with_diffusion) diffusion.set_density_gradient(i, density_gradient);
       });
-  // The counters in particle order (sums and a minimum: the same at any thread count).
-  CorrectionCounters c;
-  for (long i = 0; i < n; ++i) {
-    const CorrectedGradient<Dim>& g = out[static_cast<std::size_t>(i)];
-    c.blended += g.safe_weight > 0.0 ? 1 : 0;
-    c.fallbacks += g.safe_weight >= 1.0 ? 1 : 0;
-    c.min_condition = std::min(c.min_condition, g.condition);
-  }
-  return c;
+  return count_corrections(out, 0, n);
 }
 
 /// The amplification of the gradient correction at every particle, for the time-step rule
@@ -314,6 +323,13 @@ class CorrectedSph final : public Formulation<Dim> {
 
   [[nodiscard]] std::vector<std::string> counter_names() const override { return correction_counter_names(); }
   [[nodiscard]] std::vector<double> counters() const override { return counters_.values(); }
+  [[nodiscard]] std::vector<double> counters_of_range(long begin, long end) const override {
+    return count_corrections(gradient_, begin, std::min(end, model_.moving_particles())).values();
+  }
+  [[nodiscard]] std::vector<CounterReduction> counter_reductions() const override {
+    return CorrectionCounters::reductions();
+  }
+  [[nodiscard]] bool amplifies_signals() const override { return true; }
 
   bool signal_amplification(const ConstStateView<Dim>& y, const NeighbourList& nl,
                             std::span<double> amplification) override {

@@ -14,6 +14,9 @@
 
 namespace molsph {
 
+/// How a per-evaluation counter combines over parts of the particles.
+enum class CounterReduction { sum, min };
+
 template <int Dim>
 class Formulation {
  public:
@@ -30,6 +33,14 @@ class Formulation {
   /// correction fell back). Names are fixed at construction; values refer to the last call.
   [[nodiscard]] virtual std::vector<std::string> counter_names() const { return {}; }
   [[nodiscard]] virtual std::vector<double> counters() const { return {}; }
+  /// The same counters over the particles [begin, end) only (a run on several ranks combines
+  /// each rank's own particles' by counter_reductions()).
+  [[nodiscard]] virtual std::vector<double> counters_of_range(long /*begin*/, long /*end*/) const { return {}; }
+  /// How each counter combines over parts of the particles: a sum or a minimum.
+  [[nodiscard]] virtual std::vector<CounterReduction> counter_reductions() const { return {}; }
+
+  /// True when signal_amplification computes something (the corrected formulations).
+  [[nodiscard]] virtual bool amplifies_signals() const { return false; }
 
   /// For the time-step rule (SphSystem::stable_dt): fills amplification[i] >= 1, the factor by
   /// which this discretisation raises the fastest signal of particle i above the h / (c + |v|)

@@ -174,6 +174,13 @@ class StandardCorrectedSph final : public Formulation<Dim> {
 
   [[nodiscard]] std::vector<std::string> counter_names() const override { return correction_counter_names(); }
   [[nodiscard]] std::vector<double> counters() const override { return counters_.values(); }
+  [[nodiscard]] std::vector<double> counters_of_range(long begin, long end) const override {
+    return count_corrections(gradient_, begin, std::min(end, model_.moving_particles())).values();
+  }
+  [[nodiscard]] std::vector<CounterReduction> counter_reductions() const override {
+    return CorrectionCounters::reductions();
+  }
+  [[nodiscard]] bool amplifies_signals() const override { return true; }
 
   bool signal_amplification(const ConstStateView<Dim>& y, const NeighbourList& nl,
                             std::span<double> amplification) override {

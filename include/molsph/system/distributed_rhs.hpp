@@ -19,6 +19,9 @@
 // Hence every integrator, adaptive ones included, takes the serial run's steps: the integrator's
 // norms are computed by rank 0 on the whole state.
 //
+// The corrected formulations' step rule (their signal amplification) and correction counters, and
+// the energy-rate probe, are computed by the ranks for their own particles in the same way.
+//
 // What this stage does not distribute (issue 15's next stage): the state itself (every rank
 // holds it, and rank 0 broadcasts it at every evaluation: (2 Dim + 1) n doubles), the set-up, the
 // integrator's vector operations and the outputs (rank 0).
@@ -26,6 +29,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -95,36 +99,52 @@ class RankSlice {
   [[nodiscard]] long neighbour_builds() const { return builds_before_ + (local_system_ ? local_system_->neighbour_lists().builds() : 0); }
 
   /// The owned particles' derivative at the full state y: fills the owned rows of this rank's
-  /// local derivative (owned_derivative()) and returns the outcome (never throws).
+  /// local derivative and the counters of its owned particles; returns the outcome (never throws).
   mpi::Outcome evaluate(double t, const double* y_full) {
-    try {
-      const ConstStateView<Dim> y(full_.layout(), y_full);
-      if (!local_system_ || moved_past_margin(y)) select(y);
-      StateView<Dim> yl(local_layout_, y_local_.data());
-      for (long k = 0; k < local_layout_.particles; ++k) {
-        const long i = local_[static_cast<std::size_t>(k)];
-        yl.v.col(k) = y.v.col(i);
-        yl.x.col(k) = y.x.col(i);
-        yl.rho[k] = y.rho[i];
-      }
+    return guarded([&] {
+      load(y_full);
       local_system_->rhs(t, y_local_.data(), ydot_local_.data());
-      return {};
-    } catch (const UnstableError& e) {
-      const long k = e.particle();
-      return {1, k >= 0 && k < local_layout_.particles ? local_[static_cast<std::size_t>(k)] : -1,
-              fmt::format("rank {}: {}", mpi::rank(), e.what())};
-    } catch (const std::bad_alloc&) {
-      return {2, -1, fmt::format("rank {}: out of memory (std::bad_alloc)", mpi::rank())};
-    } catch (const std::exception& e) {
-      return {3, -1, fmt::format("rank {}: {}", mpi::rank(), e.what())};
-    }
+      counters_mine_ = local_system_->formulation().counters_of_range(first_owned_, first_owned_ + (end_ - begin_));
+    });
   }
 
-  /// Gathers every rank's owned rows into rank 0's `ydot` (full length; ignored elsewhere) and
-  /// every rank's outcome; rank 0 throws the first failure in rank order. A rank whose
-  /// evaluation failed sends zeros (every rank takes part in every gather).
-  void gather(const mpi::Outcome& mine, double* ydot) {
+  /// The owned particles' amplification A_i of the time-step rule at the full state y.
+  mpi::Outcome amplify(const double* y_full) {
+    return guarded([&] {
+      load(y_full);
+      if (!local_system_->compute_amplification(y_local_.data()))
+        throw std::logic_error("a formulation without signal amplification was asked for it");
+    });
+  }
+
+  /// Gathers every rank's owned amplification onto rank 0's `amplification` (n values), and
+  /// every rank's outcome; rank 0 throws the first failure in rank order.
+  void gather_amplification(const mpi::Outcome& mine, std::vector<double>* amplification) {
+    std::vector<long>& counts = amplification_counts_;
+    std::vector<long>& offsets = amplification_offsets_;
+    if (counts.empty())
+      for (std::size_t r = 0; r + 1 < bounds_.size(); ++r) {
+        counts.push_back(bounds_[r + 1] - bounds_[r]);
+        offsets.push_back(bounds_[r]);
+      }
     const long owned = end_ - begin_;
+    const double* send = nullptr;
+    if (mine.code == 0) {
+      send = local_system_->amplification().data() + first_owned_;
+    } else {
+      zeros_.assign(static_cast<std::size_t>(Dim * owned), 0.0);
+      send = zeros_.data();
+    }
+    if (amplification) amplification->resize(static_cast<std::size_t>(n_));
+    mpi::gather(send, owned, amplification ? amplification->data() : nullptr, counts, offsets);
+    throw_first_failure(mpi::gather_outcomes(mine));
+  }
+
+  /// Gathers every rank's owned rows of its local derivative `local_dot` into rank 0's `full`
+  /// (the full state's layout; null elsewhere). A failed rank sends zeros.
+  void gather_rows(const mpi::Outcome& mine, const std::vector<double>& local_dot, double* full_dot) {
+    const long owned = end_ - begin_;
+    double* const ydot = full_dot;
     const std::array<StateBlock, 3> blocks = {StateBlock::velocity, StateBlock::position, StateBlock::density};
     const StateLayout<Dim>& full = full_.layout();
     for (const StateBlock b : blocks) {
@@ -138,14 +158,92 @@ class RankSlice {
         }
       const double* send = nullptr;
       if (mine.code == 0) {
-        send = ydot_local_.data() + local_layout_.offset(b) + width * first_owned_;
+        send = local_dot.data() + local_layout_.offset(b) + width * first_owned_;
       } else {
         zeros_.assign(static_cast<std::size_t>(Dim * owned), 0.0);
         send = zeros_.data();
       }
       mpi::gather(send, width * owned, ydot ? ydot + full.offset(b) : nullptr, counts, offsets);
     }
-    const std::vector<mpi::Outcome> outcomes = mpi::gather_outcomes(mine);
+  }
+
+  /// The formulation's part of the owned particles' derivative (no body forces: the energy
+  /// probe's split), by a second local system of the same particles, so that the integration's
+  /// system, its counters and its lists are untouched (system/energy_rate_probe.hpp).
+  mpi::Outcome interact(double t, const double* y_full) {
+    return guarded([&] {
+      load(y_full);
+      if (!probe_system_) {
+        SceneSetup<Dim> sub = sub_setup();
+        probe_system_ = make_system(sub, choices_, parameters_);
+        probe_dot_.assign(static_cast<std::size_t>(local_layout_.size()), 0.0);
+      }
+      probe_system_->rhs(t, y_local_.data(), probe_dot_.data());
+    });
+  }
+  void gather_interaction(const mpi::Outcome& mine, double* f_full) {
+    gather_rows(mine, probe_dot_, f_full);
+    throw_first_failure(mpi::gather_outcomes(mine));
+  }
+
+  /// Every rank's time for the last gathered evaluation (rank 0; empty elsewhere).
+  [[nodiscard]] const std::vector<double>& last_seconds() const { return last_seconds_; }
+
+  /// New blocks (bounds[r] .. bounds[r + 1] for rank r, as rank 0 decided them): the halo is
+  /// selected and the local system composed afresh at the next evaluation. Changes no result.
+  void set_bounds(const std::vector<long>& bounds) {
+    bounds_ = bounds;
+    begin_ = bounds_[static_cast<std::size_t>(mpi::rank())];
+    end_ = bounds_[static_cast<std::size_t>(mpi::rank()) + 1];
+    for (auto& c : counts_) c.clear();
+    for (auto& o : offsets_) o.clear();
+    amplification_counts_.clear();
+    amplification_offsets_.clear();
+    if (local_system_) builds_before_ += local_system_->neighbour_lists().builds();
+    local_system_.reset();
+    probe_system_.reset();
+    local_.clear();
+  }
+
+  /// The formulation's counters of the last evaluation over all ranks' particles (rank 0).
+  [[nodiscard]] const std::vector<double>& counters() const { return counters_; }
+
+  /// Gathers every rank's owned rows into rank 0's `ydot` (full length; ignored elsewhere) and
+  /// every rank's outcome; rank 0 throws the first failure in rank order. A rank whose
+  /// evaluation failed sends zeros (every rank takes part in every gather).
+  void gather(const mpi::Outcome& mine, double* ydot) {
+    gather_rows(mine, ydot_local_, ydot);
+    // The counters of every rank's own particles, combined as each counter says (sums of
+    // counts and a minimum: the one-process run's values exactly).
+    const std::vector<CounterReduction> reductions = full_.formulation().counter_reductions();
+    if (!reductions.empty()) {
+      const auto k = static_cast<long>(reductions.size());
+      if (mine.code != 0 || static_cast<long>(counters_mine_.size()) != k)
+        counters_mine_.assign(static_cast<std::size_t>(k), 0.0);
+      const auto ranks = static_cast<long>(bounds_.size()) - 1;
+      std::vector<long> counts(static_cast<std::size_t>(ranks), k), offsets;
+      for (long r = 0; r < ranks; ++r) offsets.push_back(r * k);
+      std::vector<double> all(static_cast<std::size_t>(ydot ? ranks * k : 0));
+      mpi::gather(counters_mine_.data(), k, ydot ? all.data() : nullptr, counts, offsets);
+      if (ydot) {
+        counters_.assign(counters_mine_.size(), 0.0);
+        for (long c = 0; c < k; ++c) {
+          double v = all[static_cast<std::size_t>(c)];
+          for (long r = 1; r < ranks; ++r) {
+            const double w = all[static_cast<std::size_t>(r * k + c)];
+            v = reductions[static_cast<std::size_t>(c)] == CounterReduction::sum ? v + w : std::min(v, w);
+          }
+          counters_[static_cast<std::size_t>(c)] = v;
+        }
+      }
+    }
+    throw_first_failure(mpi::gather_outcomes(mine));
+  }
+
+ private:
+  void throw_first_failure(const std::vector<mpi::Outcome>& outcomes) {
+    last_seconds_.clear();
+    for (const mpi::Outcome& o : outcomes) last_seconds_.push_back(o.seconds);
     for (const mpi::Outcome& o : outcomes) {
       if (o.code == 0) continue;
       if (o.code == 1) throw UnstableError(o.message, o.particle);
@@ -154,7 +252,39 @@ class RankSlice {
     }
   }
 
- private:
+  /// Runs `work`, turning what it throws into this rank's outcome.
+  template <class Work>
+  mpi::Outcome guarded(Work&& work) {
+    try {
+      const auto start = std::chrono::steady_clock::now();
+      work();
+      mpi::Outcome ok;
+      ok.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return ok;
+    } catch (const UnstableError& e) {
+      const long k = e.particle();
+      return {1, k >= 0 && k < local_layout_.particles ? local_[static_cast<std::size_t>(k)] : -1,
+              fmt::format("rank {}: {}", mpi::rank(), e.what())};
+    } catch (const std::bad_alloc&) {
+      return {2, -1, fmt::format("rank {}: out of memory (std::bad_alloc)", mpi::rank())};
+    } catch (const std::exception& e) {
+      return {3, -1, fmt::format("rank {}: {}", mpi::rank(), e.what())};
+    }
+  }
+
+  /// The local state from the full one (the halo re-selected first if a particle moved far).
+  void load(const double* y_full) {
+    const ConstStateView<Dim> y(full_.layout(), y_full);
+    if (!local_system_ || moved_past_margin(y)) select(y);
+    StateView<Dim> yl(local_layout_, y_local_.data());
+    for (long k = 0; k < local_layout_.particles; ++k) {
+      const long i = local_[static_cast<std::size_t>(k)];
+      yl.v.col(k) = y.v.col(i);
+      yl.x.col(k) = y.x.col(i);
+      yl.rho[k] = y.rho[i];
+    }
+  }
+
   [[nodiscard]] bool moved_past_margin(const ConstStateView<Dim>& y) const {
     const double limit = 0.25 * margin_ * margin_;  // (margin / 2)^2
     for (long i = 0; i < n_; ++i)
@@ -212,14 +342,21 @@ class RankSlice {
     compose();
   }
 
-  void compose() {
+  /// The scene set-up of the local particles, without body forces.
+  [[nodiscard]] SceneSetup<Dim> sub_setup() const {
     SceneSetup<Dim> sub;
     auto model = std::make_shared<SphModel<Dim>>(*setup_.model);
     model->mass.resize(static_cast<long>(local_.size()));
     for (std::size_t k = 0; k < local_.size(); ++k) model->mass[static_cast<long>(k)] = setup_.model->mass[local_[k]];
     sub.model = model;
     sub.dummy_walls = setup_.dummy_walls;
+    return sub;
+  }
+
+  void compose() {
+    SceneSetup<Dim> sub = sub_setup();
     for (const auto& f : full_.body_forces()) sub.forces.push_back(std::make_unique<BorrowedBodyForce<Dim>>(*f));
+    probe_system_.reset();  // composed again, for the new set, when the energy probe asks
     if (local_system_) builds_before_ += local_system_->neighbour_lists().builds();
     local_system_ = make_system(sub, choices_, parameters_);
     local_layout_ = local_system_->layout();
@@ -238,11 +375,15 @@ class RankSlice {
   std::vector<long> local_;  // global numbers of the local particles, ascending
   long first_owned_ = 0;     // local index of particle begin_
   std::unique_ptr<SphSystem<Dim>> local_system_;
+  std::unique_ptr<SphSystem<Dim>> probe_system_;  // the same particles, no body forces (interact)
   StateLayout<Dim> local_layout_;
-  std::vector<double> y_local_, ydot_local_, zeros_;
+  std::vector<double> y_local_, ydot_local_, probe_dot_, zeros_;
   Eigen::Matrix<double, Dim, Eigen::Dynamic> reference_;
   std::vector<std::pair<CellKey, long>> owned_cells_;
   std::array<std::vector<long>, 3> counts_, offsets_;
+  std::vector<long> amplification_counts_, amplification_offsets_;
+  std::vector<double> counters_mine_, counters_;
+  std::vector<double> last_seconds_;
   long selections_ = 0;
   long builds_before_ = 0;
 };
@@ -275,12 +416,35 @@ class DistributedSphSystem final : public OdeSystem {
     // The count lives on the full system, where the driver reads it.
     full_.restore_rhs_evaluations(full_.rhs_evaluations() + 1);
     SphSystem<Dim>::require_finite(ConstStateView<Dim>(full_.layout(), y));  // as the serial rhs, first
+    if (balance_count_ == kBalanceEvery) rebalance();
     mpi::send_command(mpi::Command::rhs, t);
     mpi::broadcast(const_cast<double*>(y), size());  // NOLINT: MPI_Bcast reads the root's buffer
     own_->gather(own_->evaluate(t, y), ydot);
+    const std::vector<double>& seconds = own_->last_seconds();
+    busy_seconds_.resize(seconds.size(), 0.0);
+    for (std::size_t r = 0; r < seconds.size(); ++r) busy_seconds_[r] += seconds[r];
+    ++balance_count_;
   }
+  [[nodiscard]] long rebalances() const { return rebalances_; }
+  /// The full system's rule; a formulation with signal amplification (the corrected ones) has
+  /// every rank compute its particles' A_i at y first.
   [[nodiscard]] double stable_dt(const double* y, const double* ydot, double cfl) const override {
-    return full_.unamplified_stable_dt(y, ydot, cfl);
+    if (!full_.formulation().amplifies_signals()) return full_.unamplified_stable_dt(y, ydot, cfl);
+    mpi::send_command(mpi::Command::amplification, 0.0);
+    mpi::broadcast(const_cast<double*>(y), size());  // NOLINT: MPI_Bcast reads the root's buffer
+    own_->gather_amplification(own_->amplify(y), &amplification_);
+    return full_.amplified_stable_dt(ConstStateView<Dim>(full_.layout(), y), ConstStateView<Dim>(full_.layout(), ydot),
+                                     cfl, amplification_);
+  }
+  /// The formulation's counters of the last evaluation, over every rank's particles.
+  [[nodiscard]] const std::vector<double>& counters() const { return own_->counters(); }
+
+  /// The formulation's part of the right-hand side at (t, y) into `f` (full length), every rank
+  /// evaluating its own particles: the energy probe's input (EnergyRateProbe::rate).
+  void interaction_derivative(double t, const double* y, double* f) {
+    mpi::send_command(mpi::Command::interaction, t);
+    mpi::broadcast(const_cast<double*>(y), size());  // NOLINT: MPI_Bcast reads the root's buffer
+    own_->gather_interaction(own_->interact(t, y), f);
   }
   void check_state(double t, const double* y) const override { full_.check_state(t, y); }
   [[nodiscard]] std::optional<KinematicLayout> kinematics() const override { return full_.kinematics(); }
@@ -289,8 +453,58 @@ class DistributedSphSystem final : public OdeSystem {
   }
 
  private:
+  // Load balance: every kBalanceEvery evaluations, blocks sized so that every rank's predicted
+  // time per evaluation is the same: rank r's measured time per particle c_r, n_r = T / c_r,
+  // sum n_r = n. (Rank 0's own work between evaluations - the integrator, the step rule, the
+  // outputs - does not enter: the other ranks wait for its broadcast, so it overlaps nothing.)
+  // Applied when it shortens the slowest rank's predicted time by 5 % or more. The blocks
+  // change no result (file header); the timings make them differ between runs.
+  static constexpr long kBalanceEvery = 40;
+  void rebalance() {
+    const std::vector<long>& bounds = own_->bounds();
+    const auto ranks = static_cast<long>(bounds.size()) - 1;
+    const auto count = static_cast<double>(balance_count_);
+    std::vector<double> speed(static_cast<std::size_t>(ranks));  // particles per second of evaluation
+    double slowest = 0.0, speed_sum = 0.0;
+    for (long r = 0; r < ranks; ++r) {
+      const auto rr = static_cast<std::size_t>(r);
+      const double per_evaluation = busy_seconds_.size() == static_cast<std::size_t>(ranks) ? busy_seconds_[rr] / count : 0.0;
+      const auto owned = static_cast<double>(bounds[rr + 1] - bounds[rr]);
+      speed[rr] = per_evaluation > 0.0 && owned > 0.0 ? owned / per_evaluation : 0.0;
+      speed_sum += speed[rr];
+      slowest = std::max(slowest, per_evaluation);
+    }
+    balance_count_ = 0;
+    busy_seconds_.assign(busy_seconds_.size(), 0.0);
+    const auto n = static_cast<double>(bounds.back());
+    if (speed_sum <= 0.0 || std::count(speed.begin(), speed.end(), 0.0) > 0) return;
+    const double target = n / speed_sum;  // T
+    if (target > 0.95 * slowest) return;
+    std::vector<long> next = {0};
+    double edge = 0.0;
+    for (long r = 0; r < ranks; ++r) {
+      const auto rr = static_cast<std::size_t>(r);
+      edge += target * speed[rr];
+      // At least one particle a rank, the last block ends at n.
+      const long b = r + 1 == ranks ? bounds.back()
+                                    : std::clamp(std::lround(edge), next.back() + 1, bounds.back() - (ranks - r - 1));
+      next.push_back(b);
+    }
+    if (next == bounds) return;
+    mpi::send_command(mpi::Command::rebalance, 0.0);
+    std::vector<double> message;
+    for (const long b : next) message.push_back(static_cast<double>(b));  // exact below 2^53
+    mpi::broadcast(message.data(), static_cast<long>(message.size()));
+    own_->set_bounds(next);
+    ++rebalances_;
+  }
+
   SphSystem<Dim>& full_;
   std::unique_ptr<RankSlice<Dim>> own_;
+  long balance_count_ = 0;
+  std::vector<double> busy_seconds_;
+  long rebalances_ = 0;
+  mutable std::vector<double> amplification_;  // A_i of every fluid particle, gathered
   bool released_ = false;
 };
 
@@ -300,10 +514,21 @@ void serve_right_hand_sides(RankSlice<Dim>& slice, long state_size) {
   std::vector<double> y(static_cast<std::size_t>(state_size));
   for (;;) {
     double t = 0.0;
-    if (mpi::receive_command(t) != mpi::Command::rhs) return;
+    const mpi::Command command = mpi::receive_command(t);
+    if (command == mpi::Command::stop) return;
+    if (command == mpi::Command::rebalance) {
+      std::vector<double> message(slice.bounds().size());
+      mpi::broadcast(message.data(), static_cast<long>(message.size()));
+      std::vector<long> bounds;
+      for (const double b : message) bounds.push_back(std::lround(b));
+      slice.set_bounds(bounds);
+      continue;
+    }
     mpi::broadcast(y.data(), state_size);
-    const mpi::Outcome outcome = slice.evaluate(t, y.data());
-    slice.gather(outcome, nullptr);  // rank 0 throws a failure; this rank waits for the next command
+    // Rank 0 throws a failure; this rank waits for the next command.
+    if (command == mpi::Command::rhs) slice.gather(slice.evaluate(t, y.data()), nullptr);
+    else if (command == mpi::Command::amplification) slice.gather_amplification(slice.amplify(y.data()), nullptr);
+    else slice.gather_interaction(slice.interact(t, y.data()), nullptr);
   }
 }
 

@@ -50,9 +50,17 @@ class EnergyRateProbe {
     } else {
       formulation_->evaluate(y, neighbours_.update(y.x), f);
     }
+    return rate(system, t, y_data, interaction_.data());
+  }
+
+  /// dE/dt from the formulation's part `f_data` of the right-hand side at (t, y), computed
+  /// elsewhere (on several ranks: DistributedSphSystem::interaction_derivative).
+  double rate(const SphSystem<Dim>& system, double t, const double* y_data, const double* f_data) {
+    const StateLayout<Dim>& layout = system.layout();
+    const ConstStateView<Dim> y(layout, y_data);
     body_.setZero(Dim, y.particles());
     for (const auto& force : system.body_forces()) force->add(t, y, body_);
-    return energy_rate<Dim>(system.model(), y, ConstStateView<Dim>(f), body_);
+    return energy_rate<Dim>(system.model(), y, ConstStateView<Dim>(layout, f_data), body_);
   }
 
  private:

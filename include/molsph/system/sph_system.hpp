@@ -95,24 +95,29 @@ class SphSystem final : public OdeSystem {
   /// function of y: the amplification is computed at y from a neighbour list valid for y.
   [[nodiscard]] double stable_dt(const double* y_data, const double* ydot_data,
                                  double cfl) const override {
+    if (compute_amplification(y_data))
+      return amplified_stable_dt(ConstStateView<Dim>(layout_, y_data), ConstStateView<Dim>(layout_, ydot_data), cfl,
+                                 amplification_);
+    return unamplified_stable_dt(y_data, ydot_data, cfl);
+  }
+
+  /// The amplification A_i of the time-step rule at y into amplification() (the fluid's rows
+  /// first; with walls in the sums the wall rows follow); false, and nothing computed, for a
+  /// formulation without one (standard SPH).
+  bool compute_amplification(const double* y_data) const {
     const ConstStateView<Dim> y(layout_, y_data);
-    const ConstStateView<Dim> dydt(layout_, ydot_data);
     if (walls_) {
-      // The amplification of the operators with the walls in the sums; the fluid's rows are
-      // the first ones.
+      // The amplification of the operators with the walls in the sums.
       const NeighbourList& nl = walls_->load(y, neighbours_);
       const auto n = static_cast<std::size_t>(walls_->state().particles());
       if (amplification_.size() != n) amplification_.assign(n, 1.0);
-      if (formulation_->signal_amplification(walls_->state(), nl, amplification_))
-        return amplified_stable_dt(y, dydt, cfl);
-    } else {
-      if (amplification_.size() != static_cast<std::size_t>(y.particles()))
-        amplification_.assign(static_cast<std::size_t>(y.particles()), 1.0);
-      if (formulation_->signal_amplification(y, neighbours_.update(y.x), amplification_))
-        return amplified_stable_dt(y, dydt, cfl);
+      return formulation_->signal_amplification(walls_->state(), nl, amplification_);
     }
-    return unamplified_stable_dt(y_data, ydot_data, cfl);
+    if (amplification_.size() != static_cast<std::size_t>(y.particles()))
+      amplification_.assign(static_cast<std::size_t>(y.particles()), 1.0);
+    return formulation_->signal_amplification(y, neighbours_.update(y.x), amplification_);
   }
+  [[nodiscard]] const std::vector<double>& amplification() const { return amplification_; }
 
   /// stable_dt with A_i = 1: the rule of a formulation without amplification (standard SPH),
   /// which needs no neighbour list.
@@ -138,16 +143,16 @@ class SphSystem final : public OdeSystem {
     return cfl * dt;
   }
 
-  /// stable_dt with the amplification A_i of the last signal_amplification().
-  [[nodiscard]] double amplified_stable_dt(const ConstStateView<Dim>& y, const ConstStateView<Dim>& dydt,
-                                           double cfl) const {
+  /// stable_dt with the amplification `amplification[i]` = A_i of each fluid particle.
+  [[nodiscard]] double amplified_stable_dt(const ConstStateView<Dim>& y, const ConstStateView<Dim>& dydt, double cfl,
+                                           const std::vector<double>& amplification) const {
     const double h = model_->h;
     const auto minima = parallel::per_block<double>(y.particles(), [&](long begin, long end) {
       double m = std::numeric_limits<double>::infinity();
       for (long i = begin; i < end; ++i) {
         const double signal = model_->eos.sound_speed(y.rho[i]) + y.v.col(i).norm();
         const double a = dydt.v.col(i).norm();
-        m = std::min(m, h / (amplification_[static_cast<std::size_t>(i)] * signal));
+        m = std::min(m, h / (amplification[static_cast<std::size_t>(i)] * signal));
         if (a > 0.0) m = std::min(m, std::sqrt(h / a));
       }
       return m;
