@@ -21,10 +21,9 @@ struct ProcessResult {
   std::string output;  // stdout and stderr
 };
 
-/// Runs `molsph ARGS` through the shell, waits for it.
-inline ProcessResult run_molsph(const std::string& args) {
-  const std::string cmd = std::string(MOLSPH_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
+/// Runs a shell command line, waits for it; its stdout and stderr together.
+inline ProcessResult run_shell(const std::string& command) {
+  FILE* p = popen((command + " 2>&1").c_str(), "r");
   if (!p) return {-1, "popen failed"};
   std::string out;
   std::array<char, 4096> buf{};
@@ -32,6 +31,9 @@ inline ProcessResult run_molsph(const std::string& args) {
   const int rc = pclose(p);
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, out};
 }
+
+/// Runs `molsph ARGS` through the shell, waits for it.
+inline ProcessResult run_molsph(const std::string& args) { return run_shell(std::string(MOLSPH_BINARY) + " " + args); }
 
 /// Starts `molsph ARGS...` in the background with stdout and stderr discarded; returns its pid.
 inline pid_t spawn_molsph(const std::vector<std::string>& args) {

@@ -15,8 +15,6 @@
 #include <boost/test/data/test_case.hpp>
 #include <boost/test/unit_test.hpp>
 
-#include <array>
-#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -25,22 +23,6 @@
 using namespace molsph_test;
 namespace bdata = boost::unit_test::data;
 namespace fs = std::filesystem;
-
-namespace {
-
-/// Runs a shell command, returns its exit status and its stdout and stderr.
-ProcessResult run_shell(const std::string& command) {
-  FILE* p = popen((command + " 2>&1").c_str(), "r");
-  if (!p) return {-1, "popen failed"};
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (const auto n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int rc = pclose(p);
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, out};
-}
-
-
-}  // namespace
 
 #ifdef MOLSPH_TEST_MPIEXEC
 namespace {
