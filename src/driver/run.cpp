@@ -127,8 +127,10 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
     distributed = std::make_unique<DistributedSphSystem<D>>(*system, std::move(slice));
   }
   OdeSystem& integrated = distributed ? static_cast<OdeSystem&>(*distributed) : *system;
+  // On several ranks: rank 0's local lists' builds (continued across a resume, as one process's).
+  const long builds_before = distributed && from ? from->neighbour_builds : 0;
   const auto neighbour_builds = [&] {
-    return distributed ? distributed->slice().neighbour_builds() : system->neighbour_lists().builds();
+    return distributed ? builds_before + distributed->slice().neighbour_builds() : system->neighbour_lists().builds();
   };
   // dE/dt at each output, for scenes that report it: a second formulation of its own, so the
   // integration, its counters and its neighbour lists are those of a run without it.
