@@ -36,9 +36,18 @@ def molsph() -> str:
     return os.environ.get("MOLSPH", str(ROOT / "build" / "release" / "molsph"))
 
 
-def launch(ranks: int, threads: int, args: list[str], work: Path) -> dict:
+# Open MPI's shared-memory transport moves a large message by one copy through the kernel (CMA,
+# process_vm_readv) by default; on this machine's virtual CPUs that copy measured slower than the
+# two copies through shared memory it otherwise makes (rank 0 at 1e5 particles: 1.3 s against
+# 0.8 s of broadcast and gather in a 7 s run). Each strong case also runs on 2 ranks with it off,
+# a launcher setting that changes no result (the final.csv is compared too).
+NO_SINGLE_COPY = {"OMPI_MCA_btl_vader_single_copy_mechanism": "none"}
+
+
+def launch(ranks: int, threads: int, args: list[str], work: Path, extra_env: dict | None = None) -> dict:
     cmd = [molsph(), "run", *args, "--threads", str(threads), "--vtk", "off", "--quiet", "--output", str(work)]
     env = dict(os.environ)
+    env.update(extra_env or {})
     if ranks > 1:
         cmd = [os.environ.get("MPIRUN", "mpirun"), "-n", str(ranks), *cmd]
         env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
@@ -47,6 +56,19 @@ def launch(ranks: int, threads: int, args: list[str], work: Path) -> dict:
     if done.returncode != 0 or summary.get("status") != "ok":
         raise SystemExit(f"ranks.py: {' '.join(cmd)} failed ({done.returncode}): {done.stderr.strip()[-400:]}")
     return summary
+
+
+BREAKDOWN_KEYS = ("rank0_serial_s", "rank0_evaluation_s", "slowest_evaluation_s", "rank0_communication_s")
+
+
+def breakdown(summary: dict) -> dict:
+    """Where a 2-rank run's time went (summary.json): rank 0's serial work (the integrator, the
+    step rule, outputs: every other rank waits through it), its own evaluations, the slowest
+    rank's evaluations, and rank 0's broadcast, gather and waiting for the slowest rank."""
+    inside = summary.get("rank0_distributed_seconds", 0.0)
+    evaluations = summary.get("rank_evaluation_seconds", [0.0])
+    return dict(rank0_serial_s=summary["integration_seconds"] - inside, rank0_evaluation_s=evaluations[0],
+                slowest_evaluation_s=max(evaluations), rank0_communication_s=inside - evaluations[0])
 
 
 def main() -> int:
@@ -77,13 +99,16 @@ def main() -> int:
         for name, kind, args in cases:
             # Interleaved repeats, the fastest of each kept (the machine is shared: a slow run
             # is contention, not the code).
-            runs = {"one": [], "two": [], "threads": []}
+            runs = {"one": [], "two": [], "two_copy": [], "threads": []}
             for _ in range(a.repeat):
                 runs["one"].append(launch(1, 1, args, work / "one"))
                 runs["two"].append(launch(2, 1, args, work / "two"))
+                runs["two_copy"].append(launch(2, 1, args, work / "two_copy", NO_SINGLE_COPY))
                 runs["threads"].append(launch(1, 2, args, work / "threads"))
-            one, two, threads = (min(runs[k], key=lambda s: s["integration_seconds"]) for k in ("one", "two", "threads"))
-            same = (work / "one" / "final.csv").read_bytes() == (work / "two" / "final.csv").read_bytes()
+            one, two, two_copy, threads = (min(runs[k], key=lambda s: s["integration_seconds"])
+                                           for k in ("one", "two", "two_copy", "threads"))
+            one_bytes = (work / "one" / "final.csv").read_bytes()
+            same = one_bytes == (work / "two" / "final.csv").read_bytes() == (work / "two_copy" / "final.csv").read_bytes()
             n = one["particles"]
             dim = 3 if "z" in (work / "one" / "final.csv").read_text().split("\n", 1)[0].split(",") else 2
             evals = two["rhs_evaluations"]
@@ -93,6 +118,9 @@ def main() -> int:
                              t_two_threads=threads["integration_seconds"],
                              efficiency_ranks=one["integration_seconds"] / (2 * two["integration_seconds"]),
                              efficiency_threads=one["integration_seconds"] / (2 * threads["integration_seconds"]),
+                             t_two_ranks_no_single_copy=two_copy["integration_seconds"],
+                             efficiency_ranks_no_single_copy=one["integration_seconds"] / (2 * two_copy["integration_seconds"]),
+                             **breakdown(two), **{k + "_no_single_copy": v for k, v in breakdown(two_copy).items()},
                              rank0_local=two.get("rank0_local_particles"),
                              rank0_particles=two.get("rank0_particles"),
                              rank0_halo=two.get("rank0_local_particles", 0) - two.get("rank0_particles", 0),
@@ -112,7 +140,9 @@ def main() -> int:
         rows.append(dict(case="drop standard, N per rank fixed", kind="weak", particles=f"{one['particles']}/{two['particles']}",
                          steps=f"{one['steps']}/{two['steps']}", rhs_evaluations=two["rhs_evaluations"],
                          t_one=one["integration_seconds"], t_two_ranks=two["integration_seconds"], t_two_threads="",
-                         efficiency_ranks=per_one / per_two, efficiency_threads="", rank0_local=two.get("rank0_local_particles"),
+                         efficiency_ranks=per_one / per_two, efficiency_threads="", t_two_ranks_no_single_copy="",
+                         efficiency_ranks_no_single_copy="", **{k: "" for k in BREAKDOWN_KEYS},
+                         **{k + "_no_single_copy": "" for k in BREAKDOWN_KEYS}, rank0_local=two.get("rank0_local_particles"),
                          rank0_particles=two.get("rank0_particles"), rank0_halo="", rebalances=two.get("rank_rebalances"),
                          halo_selections=two.get("rank0_halo_selections"), mbytes_per_evaluation="",
                          identical=""))
@@ -121,7 +151,7 @@ def main() -> int:
         w.writeheader()
         w.writerows(rows)
     print(f"{'case':34} {'kind':6} {'N':>13} {'t1 s':>8} {'2 ranks':>8} {'2 thr':>8} {'eff R':>6} {'eff T':>6} "
-          f"{'halo':>7} {'MB/eval':>8} same")
+          f"{'halo':>7} {'MB/eval':>8} same  eff R (no CMA)  rank 0: serial / eval / comm s")
     for r in rows:
         def fmt(v, spec):
             return format(v, spec) if isinstance(v, (int, float)) else str(v)
@@ -129,7 +159,8 @@ def main() -> int:
               f"{fmt(r['t_two_ranks'], '8.2f')} {fmt(r['t_two_threads'], '>8.2f') if r['t_two_threads'] != '' else '':>8} "
               f"{fmt(r['efficiency_ranks'], '6.2f')} {fmt(r['efficiency_threads'], '6.2f') if r['efficiency_threads'] != '' else '':>6} "
               f"{fmt(r['rank0_halo'], '>7')} {fmt(r['mbytes_per_evaluation'], '8.2f') if r['mbytes_per_evaluation'] != '' else '':>8} "
-              f"{r['identical']}")
+              f"{r['identical']!s:5} {fmt(r['efficiency_ranks_no_single_copy'], '13.2f'):>13}  "
+              f"{fmt(r['rank0_serial_s'], '.2f')} / {fmt(r['rank0_evaluation_s'], '.2f')} / {fmt(r['rank0_communication_s'], '.2f')}")
     if any(r["identical"] is False for r in rows):
         print("ranks.py: a 2-rank final.csv differs from the one-process run's")
         return 1

@@ -239,6 +239,11 @@ RunResult run_scene(const RunOptions& o, const Checkpoint* from, const SceneOf<D
           .add("rank0_halo_selections", distributed->slice().halo_selections())
           .add("rank_rebalances", distributed->rebalances())
           .add("rank0_particles", distributed->slice().end() - distributed->slice().begin());
+    if (distributed) {  // where rank 0's time went (DistributedSphSystem::distributed_seconds)
+      JsonArray seconds;
+      for (const double s : distributed->evaluation_seconds()) seconds.push_shortest(s);
+      j.add("rank0_distributed_seconds", distributed->distributed_seconds()).add_array("rank_evaluation_seconds", seconds);
+    }
     if (guard.limits().enabled)
       j.add("largest_energy_rise", guard.largest_energy_rise())
           .add("energy_scale", guard.scale().value)

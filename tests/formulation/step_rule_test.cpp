@@ -8,7 +8,9 @@
 #include <boost/test/data/test_case.hpp>
 #include <boost/test/unit_test.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -69,6 +71,42 @@ BOOST_DATA_TEST_CASE(the_rule_is_a_pure_function_of_the_state,
   BOOST_TEST(b->system->stable_dt(b->y.data(), b->ydot.data(), 0.3) == first);
   // And the rule scales linearly with C (the CFL number multiplies the minimum).
   BOOST_TEST(b->system->stable_dt(b->y.data(), b->ydot.data(), 0.6) == 2.0 * first);
+}
+
+// The rule is computed as cfl min(h / max_i A_i s_i, sqrt(h / max_i |a_i|)) (one division and one
+// root in all); it must be the particle-by-particle minimum of the formula above, bit for bit
+// (division and sqrt are correctly rounded, so monotone: the equality is exact, no tolerance).
+// Checked on the drop's first state (every particle moving, a_i of every size) and on a state
+// with a few particles made fast and strongly accelerated, so that the particle setting each
+// maximum is not the one setting the minimum of the other term.
+BOOST_DATA_TEST_CASE(the_maximum_form_is_the_particle_by_particle_minimum,
+                     bdata::make(std::vector<std::string>{"standard", "corrected", "standard-corrected"}), name) {
+  const auto b = molsph_test::compose_at_start("elliptical-drop", name, {"particles=1308"});
+  SphSystem<2>& sys = *b->system;
+  const auto reference = [&](const std::vector<double>& y_data, const std::vector<double>& ydot_data, double cfl) {
+    const ConstStateView<2> y(sys.layout(), y_data.data()), dydt(sys.layout(), ydot_data.data());
+    const bool amplified = sys.compute_amplification(y_data.data());
+    const double h = b->setup.model->h;
+    double m = std::numeric_limits<double>::infinity();
+    for (long i = 0; i < y.particles(); ++i) {
+      const double amplification = amplified ? sys.amplification()[static_cast<std::size_t>(i)] : 1.0;
+      const double signal = b->setup.model->eos.sound_speed(y.rho[i]) + y.v.col(i).norm();
+      const double a = dydt.v.col(i).norm();
+      m = std::min(m, h / (amplification * signal));
+      if (a > 0.0) m = std::min(m, std::sqrt(h / a));
+    }
+    return cfl * m;
+  };
+  BOOST_TEST(sys.stable_dt(b->y.data(), b->ydot.data(), 0.3) == reference(b->y, b->ydot, 0.3));
+  std::vector<double> y = b->y, ydot = b->ydot;
+  StateView<2> v(sys.layout(), y.data()), f(sys.layout(), ydot.data());
+  v.v.col(17) *= 40.0;   // the largest signal
+  v.rho[300] *= 1.02;    // the largest sound speed, elsewhere
+  f.v.col(900) *= 1e4;   // the largest acceleration, elsewhere
+  sys.rhs(0.0, y.data(), std::vector<double>(y.size()).data());  // another state in between
+  BOOST_TEST(sys.stable_dt(y.data(), ydot.data(), 0.3) == reference(y, ydot, 0.3));
+  f.v.setZero();  // no force condition at all: the acoustic term alone
+  BOOST_TEST(sys.stable_dt(y.data(), ydot.data(), 0.3) == reference(y, ydot, 0.3));
 }
 
 BOOST_AUTO_TEST_SUITE_END()

@@ -51,7 +51,10 @@ void gather(const double* send, long count, double* recv, const std::vector<long
 
 /// A rank's outcome of one evaluation: 0 ok, otherwise an error class and its message.
 struct Outcome {
-  int code = 0;  // 0 ok, 1 unstable, 2 out of memory, 3 other error
+  // 0 ok, 1 unstable, 2 out of memory, 3 other error; 4 a non-finite state in the rank's own
+  // rows, found before its evaluation (it takes precedence over every other failure, as the
+  // serial right-hand side checks the whole state first)
+  int code = 0;
   long particle = -1;
   std::string message;
   double seconds = 0.0;  // the rank's time for the evaluation (load balance)

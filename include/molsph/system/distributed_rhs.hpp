@@ -101,6 +101,10 @@ class RankSlice {
   /// The owned particles' derivative at the full state y: fills the owned rows of this rank's
   /// local derivative and the counters of its owned particles; returns the outcome (never throws).
   mpi::Outcome evaluate(double t, const double* y_full) {
+    // The serial rhs's first check, each rank on its own rows: the lowest rank that finds one
+    // has the lowest such particle, which rank 0 reports (throw_first_failure).
+    const long bad = SphSystem<Dim>::first_non_finite(ConstStateView<Dim>(full_.layout(), y_full), begin_, end_);
+    if (bad >= 0) return {4, bad, SphSystem<Dim>::non_finite_message(bad)};
     return guarded([&] {
       load(y_full);
       local_system_->rhs(t, y_local_.data(), ydot_local_.data());
@@ -186,6 +190,21 @@ class RankSlice {
     throw_first_failure(mpi::gather_outcomes(mine));
   }
 
+  /// The failure rank 0 reports among every rank's outcomes (in rank order), or null when all
+  /// succeeded: the first non-finite state found in a rank's own rows (code 4), which is the
+  /// lowest such particle since the blocks ascend, as the serial right-hand side reports it
+  /// before anything else; otherwise the first failure in rank order. (A rank's local system
+  /// also meets a non-finite halo particle, and reports it as its own failure: it must not win.)
+  [[nodiscard]] static const mpi::Outcome* reported_failure(const std::vector<mpi::Outcome>& outcomes) {
+    for (const mpi::Outcome& o : outcomes)
+      if (o.code == 4) return &o;
+    for (const mpi::Outcome& o : outcomes)
+      if (o.code != 0) return &o;
+    return nullptr;
+  }
+  /// The global numbers of the local particles (owned and halo, ascending) at the last evaluation.
+  [[nodiscard]] const std::vector<long>& local() const { return local_; }
+
   /// Every rank's time for the last gathered evaluation (rank 0; empty elsewhere).
   [[nodiscard]] const std::vector<double>& last_seconds() const { return last_seconds_; }
 
@@ -244,12 +263,11 @@ class RankSlice {
   void throw_first_failure(const std::vector<mpi::Outcome>& outcomes) {
     last_seconds_.clear();
     for (const mpi::Outcome& o : outcomes) last_seconds_.push_back(o.seconds);
-    for (const mpi::Outcome& o : outcomes) {
-      if (o.code == 0) continue;
-      if (o.code == 1) throw UnstableError(o.message, o.particle);
-      if (o.code == 2) throw std::bad_alloc();
-      throw std::runtime_error(o.message);
-    }
+    const mpi::Outcome* o = reported_failure(outcomes);
+    if (!o) return;
+    if (o->code == 1 || o->code == 4) throw UnstableError(o->message, o->particle);
+    if (o->code == 2) throw std::bad_alloc();
+    throw std::runtime_error(o->message);
   }
 
   /// Runs `work`, turning what it throws into this rank's outcome.
@@ -413,9 +431,9 @@ class DistributedSphSystem final : public OdeSystem {
   [[nodiscard]] long size() const override { return full_.size(); }
 
   void rhs(double t, const double* y, double* ydot) override {
+    const Stopwatch inside(distributed_seconds_);
     // The count lives on the full system, where the driver reads it.
     full_.restore_rhs_evaluations(full_.rhs_evaluations() + 1);
-    SphSystem<Dim>::require_finite(ConstStateView<Dim>(full_.layout(), y));  // as the serial rhs, first
     if (balance_count_ == kBalanceEvery) rebalance();
     mpi::send_command(mpi::Command::rhs, t);
     mpi::broadcast(const_cast<double*>(y), size());  // NOLINT: MPI_Bcast reads the root's buffer
@@ -423,16 +441,26 @@ class DistributedSphSystem final : public OdeSystem {
     const std::vector<double>& seconds = own_->last_seconds();
     busy_seconds_.resize(seconds.size(), 0.0);
     for (std::size_t r = 0; r < seconds.size(); ++r) busy_seconds_[r] += seconds[r];
+    account_evaluations();
     ++balance_count_;
   }
   [[nodiscard]] long rebalances() const { return rebalances_; }
+  /// Where rank 0's time went (summary.json; paper/performance.md's breakdown): inside the
+  /// distributed calls (broadcast, its own evaluation, waiting for and gathering the others),
+  /// and each rank's own work in them (right-hand sides, the corrected step rule's
+  /// amplification, the energy probe). The integration time minus the first is rank 0's serial
+  /// work, which every other rank waits through.
+  [[nodiscard]] double distributed_seconds() const { return distributed_seconds_; }
+  [[nodiscard]] const std::vector<double>& evaluation_seconds() const { return evaluation_seconds_; }
   /// The full system's rule; a formulation with signal amplification (the corrected ones) has
   /// every rank compute its particles' A_i at y first.
   [[nodiscard]] double stable_dt(const double* y, const double* ydot, double cfl) const override {
     if (!full_.formulation().amplifies_signals()) return full_.unamplified_stable_dt(y, ydot, cfl);
+    const Stopwatch inside(distributed_seconds_);
     mpi::send_command(mpi::Command::amplification, 0.0);
     mpi::broadcast(const_cast<double*>(y), size());  // NOLINT: MPI_Bcast reads the root's buffer
     own_->gather_amplification(own_->amplify(y), &amplification_);
+    account_evaluations();
     return full_.amplified_stable_dt(ConstStateView<Dim>(full_.layout(), y), ConstStateView<Dim>(full_.layout(), ydot),
                                      cfl, amplification_);
   }
@@ -442,9 +470,11 @@ class DistributedSphSystem final : public OdeSystem {
   /// The formulation's part of the right-hand side at (t, y) into `f` (full length), every rank
   /// evaluating its own particles: the energy probe's input (EnergyRateProbe::rate).
   void interaction_derivative(double t, const double* y, double* f) {
+    const Stopwatch inside(distributed_seconds_);
     mpi::send_command(mpi::Command::interaction, t);
     mpi::broadcast(const_cast<double*>(y), size());  // NOLINT: MPI_Bcast reads the root's buffer
     own_->gather_interaction(own_->interact(t, y), f);
+    account_evaluations();
   }
   void check_state(double t, const double* y) const override { full_.check_state(t, y); }
   [[nodiscard]] std::optional<KinematicLayout> kinematics() const override { return full_.kinematics(); }
@@ -499,8 +529,30 @@ class DistributedSphSystem final : public OdeSystem {
     ++rebalances_;
   }
 
+  /// Adds every rank's time of the last gathered command to evaluation_seconds_.
+  void account_evaluations() const {
+    const std::vector<double>& seconds = own_->last_seconds();
+    evaluation_seconds_.resize(seconds.size(), 0.0);
+    for (std::size_t r = 0; r < seconds.size(); ++r) evaluation_seconds_[r] += seconds[r];
+  }
+
+  /// Adds the seconds of its scope to `total`.
+  class Stopwatch {
+   public:
+    explicit Stopwatch(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+    ~Stopwatch() { total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+    Stopwatch(const Stopwatch&) = delete;
+    Stopwatch& operator=(const Stopwatch&) = delete;
+
+   private:
+    double& total_;
+    std::chrono::steady_clock::time_point start_;
+  };
+
   SphSystem<Dim>& full_;
   std::unique_ptr<RankSlice<Dim>> own_;
+  mutable double distributed_seconds_ = 0.0;
+  mutable std::vector<double> evaluation_seconds_;
   long balance_count_ = 0;
   std::vector<double> busy_seconds_;
   long rebalances_ = 0;

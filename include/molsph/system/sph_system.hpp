@@ -122,43 +122,47 @@ class SphSystem final : public OdeSystem {
   /// stable_dt with A_i = 1: the rule of a formulation without amplification (standard SPH),
   /// which needs no neighbour list.
   [[nodiscard]] double unamplified_stable_dt(const double* y_data, const double* ydot_data, double cfl) const {
-    const ConstStateView<Dim> y(layout_, y_data);
-    const ConstStateView<Dim> dydt(layout_, ydot_data);
-    const double h = model_->h;
-    // Per-block minima combined in block order. std::min(dt, x) keeps dt unless x < dt, so a
-    // NaN candidate is skipped and, among equal candidates (+0 and -0), the first one stays:
-    // the block-wise result is the serial loop's, bit for bit, at any thread count.
-    const auto minima = parallel::per_block<double>(y.particles(), [&](long begin, long end) {
-      double m = std::numeric_limits<double>::infinity();
-      for (long i = begin; i < end; ++i) {
-        const double signal = model_->eos.sound_speed(y.rho[i]) + y.v.col(i).norm();
-        const double a = dydt.v.col(i).norm();
-        m = std::min(m, h / signal);
-        if (a > 0.0) m = std::min(m, std::sqrt(h / a));
-      }
-      return m;
-    });
-    double dt = std::numeric_limits<double>::infinity();
-    for (const double m : minima) dt = std::min(dt, m);
-    return cfl * dt;
+    return step_rule(ConstStateView<Dim>(layout_, y_data), ConstStateView<Dim>(layout_, ydot_data), cfl,
+                     [](long) { return 1.0; });
   }
 
   /// stable_dt with the amplification `amplification[i]` = A_i of each fluid particle.
   [[nodiscard]] double amplified_stable_dt(const ConstStateView<Dim>& y, const ConstStateView<Dim>& dydt, double cfl,
                                            const std::vector<double>& amplification) const {
-    const double h = model_->h;
-    const auto minima = parallel::per_block<double>(y.particles(), [&](long begin, long end) {
-      double m = std::numeric_limits<double>::infinity();
+    return step_rule(y, dydt, cfl, [&](long i) { return amplification[static_cast<std::size_t>(i)]; });
+  }
+
+  /// The rule of stable_dt, cfl * min_i min(h / (A_i s_i), sqrt(h / |a_i|)) with s_i = c_i + |v_i|,
+  /// taken as cfl * min(h / max_i (A_i s_i), sqrt(h / max_i |a_i|)): division and sqrt are
+  /// correctly rounded, hence monotone, so the two are the same number, and the second costs
+  /// one division and one root in all instead of two divisions and two roots a particle (the
+  /// rule was 5 % of rank 0's time on 2 ranks, 1e5 particles). Maxima skip a NaN as the minima
+  /// did (x > m is false for it); the candidates are >= 0, so no signed zero can differ between
+  /// block orders: the result is the particle-by-particle loop's, bit for bit, at any thread count.
+  template <class Amplification>
+  [[nodiscard]] double step_rule(const ConstStateView<Dim>& y, const ConstStateView<Dim>& dydt, double cfl,
+                                 Amplification&& amplification) const {
+    struct Maxima {
+      double signal = 0.0, acceleration = 0.0;
+    };
+    const auto maxima = parallel::per_block<Maxima>(y.particles(), [&](long begin, long end) {
+      Maxima m;
       for (long i = begin; i < end; ++i) {
-        const double signal = model_->eos.sound_speed(y.rho[i]) + y.v.col(i).norm();
+        const double signal = amplification(i) * (model_->eos.sound_speed(y.rho[i]) + y.v.col(i).norm());
         const double a = dydt.v.col(i).norm();
-        m = std::min(m, h / (amplification[static_cast<std::size_t>(i)] * signal));
-        if (a > 0.0) m = std::min(m, std::sqrt(h / a));
+        if (signal > m.signal) m.signal = signal;
+        if (a > m.acceleration) m.acceleration = a;
       }
       return m;
     });
-    double dt = std::numeric_limits<double>::infinity();
-    for (const double m : minima) dt = std::min(dt, m);
+    Maxima all;
+    for (const Maxima& m : maxima) {
+      if (m.signal > all.signal) all.signal = m.signal;
+      if (m.acceleration > all.acceleration) all.acceleration = m.acceleration;
+    }
+    const double h = model_->h;
+    double dt = h / all.signal;  // +inf for no particle or no signal, as the loop's start
+    if (all.acceleration > 0.0) dt = std::min(dt, std::sqrt(h / all.acceleration));
     return cfl * dt;
   }
 
@@ -196,10 +200,19 @@ class SphSystem final : public OdeSystem {
 
   /// Throws UnstableError naming the lowest particle with a non-finite state.
   static void require_finite(const ConstStateView<Dim>& y) {
-    const long i = parallel::first_index(y.particles(), [&](long k) {
-      return !y.v.col(k).allFinite() || !y.x.col(k).allFinite() || !std::isfinite(y.rho[k]);
+    const long i = first_non_finite(y, 0, y.particles());
+    if (i >= 0) throw UnstableError(non_finite_message(i), i);
+  }
+  /// The lowest particle of [begin, end) with a non-finite state, or -1.
+  [[nodiscard]] static long first_non_finite(const ConstStateView<Dim>& y, long begin, long end) {
+    const long k = parallel::first_index(end - begin, [&](long m) {
+      const long i = begin + m;
+      return !y.v.col(i).allFinite() || !y.x.col(i).allFinite() || !std::isfinite(y.rho[i]);
     });
-    if (i >= 0) throw UnstableError(fmt::format("particle {} has a non-finite state", i), i);
+    return k >= 0 ? begin + k : -1;
+  }
+  [[nodiscard]] static std::string non_finite_message(long i) {
+    return fmt::format("particle {} has a non-finite state", i);
   }
 
  private:
