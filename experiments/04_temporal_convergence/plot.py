@@ -143,11 +143,13 @@ def plot_scene(rows, refs, scene, forms, png):
 
 
 def plot_smoothness(rows, refs, png):
-    variants = ["default", "alpha=0", "alpha=0,wendland-c2", "av_switch=smooth", "av_switch=smooth,wendland-c2"]
+    variants = ["default", "alpha=0", "alpha=0,wendland-c2", "av_switch=smooth-c2", "av_switch=smooth-c2,wendland-c2",
+                "av_switch=smooth"]
     labels = {"default": "alpha = 0.01, cubic spline (default)", "alpha=0": "alpha = 0, cubic spline",
               "alpha=0,wendland-c2": "alpha = 0, Wendland C2",
-              "av_switch=smooth": "alpha = 0.01, smooth switch, cubic spline",
-              "av_switch=smooth,wendland-c2": "alpha = 0.01, smooth switch, Wendland C2"}
+              "av_switch=smooth-c2": "alpha = 0.01, C^2 smooth switch, cubic spline",
+              "av_switch=smooth-c2,wendland-c2": "alpha = 0.01, C^2 smooth switch, Wendland C2",
+              "av_switch=smooth": "alpha = 0.01, C^4 smooth switch, cubic spline"}
     methods = sorted({r["integrator"] for r in rows if r["variant"] != "default"})
     if not methods:
         return False

@@ -42,14 +42,17 @@ QUICK = {
 QUICK_METHODS = ["modified-euler", "midpoint", "verlet", "rk4", "dormand-prince"]
 # the order-reduction diagnosis (full mode, drop, standard formulation): the same ladder with
 # the artificial viscosity off (no v.r < 0 switch), with the C2-smoother Wendland kernel, and
-# with the viscosity kept but its switch smoothed (av_switch=smooth, a C^2 ramp of mu_ij; issue
-# 13 item 3), on the cubic spline and on Wendland C2 (the spline alone limits Verner to ~5.2)
+# with the viscosity kept but its switch smoothed (issue 13 item 3): the C^2 ramp of mu_ij
+# (av_switch=smooth-c2, the smooth switch until 2026-12-18; paper/data/temporal_orders.md) on the
+# cubic spline and on Wendland C2 (the spline alone limits Verner to ~5.2), and the C^4 ramp
+# (av_switch=smooth since; its orders also by ramp_order.py)
 DIAG_METHODS = ["rk4", "dormand-prince", "verner"]
 DIAG_VARIANTS = {
     "alpha=0": ["--set", "alpha=0"],
     "alpha=0,wendland-c2": ["--set", "alpha=0", "--kernel", "wendland-c2"],
+    "av_switch=smooth-c2": ["--set", "av_switch=smooth-c2"],
+    "av_switch=smooth-c2,wendland-c2": ["--set", "av_switch=smooth-c2", "--kernel", "wendland-c2"],
     "av_switch=smooth": ["--set", "av_switch=smooth"],
-    "av_switch=smooth,wendland-c2": ["--set", "av_switch=smooth", "--kernel", "wendland-c2"],
 }
 
 COLUMNS = ["mode", "scene", "formulation", "variant", "integrator", "theoretical_order", "dt", "t_end",

@@ -1,7 +1,7 @@
 // The artificial viscosity's switch (physics/monaghan_artificial_viscosity.hpp; issue 13 item 3).
 // sharp is eq. (24) as printed: Pi_ij only while v_ij . x_ij < 0, a kink in the right-hand side.
-// smooth multiplies Pi_ij by S(-mu_ij / w), the clamped quintic smoothstep, C^2 at both ends of
-// its ramp. Checked here: the weight's values and monotonicity, its continuity to second order at
+// smooth multiplies Pi_ij by S(-mu_ij / w), the clamped degree-9 smoothstep, C^4 at both ends of
+// its ramp; smooth-c2 by the quintic smoothstep, C^2 (the first smooth switch). Checked here: the weight's values and monotonicity, its continuity to second order at
 // mu = 0 and mu = -w by one-sided finite differences (with the sharp switch as the control that
 // the check sees a kink), that `av_switch=sharp` (the default) gives the right-hand side of a run
 // without the key bit for bit, that smooth tends to sharp as w -> 0, and which formulations
@@ -49,7 +49,8 @@ double max_abs_difference(const std::vector<double>& a, const std::vector<double
 
 // The shape of Pi_ij in z = -mu / w, up to the positive factor alpha c_ij w / rho_ij (beta = 0):
 // z S(z) for the smooth switch, max(z, 0) for the sharp one.
-double pi_smooth(double z) { return z * av_switch_smoothstep(z); }
+double quintic(double z) { return av_switch_smoothstep(z, kQuinticSmoothstep); }
+double pi_smooth(double z) { return z * quintic(z); }
 double pi_sharp(double z) { return z > 0.0 ? z : 0.0; }
 
 // Jump estimates at z0 from one-sided differences of step d. J1 = |forward - backward first
@@ -68,15 +69,35 @@ double jump2(F f, double z0, double d) {
   return std::abs(forward - backward) / (d * d);
 }
 
+// The k-th order jump estimate J_k = |forward k-th difference - backward k-th difference| / d^k
+// at z0. Each one-sided difference / d^k is f^(k) at a point within k d of z0 on its side (the
+// mean value theorem for divided differences), so for f whose k-th derivative is continuous at
+// z0, J_k <= 2 k d M_{k+1} with M_{k+1} the bound of |f^(k+1)| there; a jump of f^(k) leaves J_k
+// at the jump's size as d -> 0.
+template <class F>
+double jump(F f, int k, double z0, double d) {
+  double forward = 0.0, backward = 0.0, binomial = 1.0;
+  for (int m = 0; m <= k; ++m) {
+    const double sign = (k - m) % 2 == 0 ? 1.0 : -1.0;
+    forward += sign * binomial * f(z0 + m * d);
+    backward += (m % 2 == 0 ? 1.0 : -1.0) * binomial * f(z0 - m * d);
+    binomial = binomial * (k - m) / (m + 1);
+  }
+  return std::abs(forward - backward) / std::pow(d, k);
+}
+double nonic(double z) { return av_switch_smoothstep(z, kNonicSmoothstep); }
+
 }  // namespace
 
 BOOST_AUTO_TEST_SUITE(av_switch)
 
 BOOST_AUTO_TEST_CASE(the_weight_is_zero_for_separating_pairs_one_beyond_the_width_and_monotone) {
   const double w = 1.4;  // about the drop's default width, 1e-3 c0, m/s
-  for (double mu : {0.0, 1e-300, 1e-12, 0.01, 1.4, 7.0, 1e6}) BOOST_TEST(av_switch_weight(mu, w) == 0.0);
-  for (double mu : {-1.4, -1.5, -10.0, -1e6}) BOOST_TEST(av_switch_weight(mu, w) == 1.0);
-  BOOST_TEST(av_switch_weight(-0.5 * w, w) == 0.5);  // S(1/2) = 1/2 (6/32 - 15/16 + 10/8), exact in binary
+  // The quintic (smooth-c2); the degree-9 ramp (smooth) has the same checks in the C^4 case below.
+  const SmoothstepCoefficients& a = kQuinticSmoothstep;
+  for (double mu : {0.0, 1e-300, 1e-12, 0.01, 1.4, 7.0, 1e6}) BOOST_TEST(av_switch_weight(mu, w, a) == 0.0);
+  for (double mu : {-1.4, -1.5, -10.0, -1e6}) BOOST_TEST(av_switch_weight(mu, w, a) == 1.0);
+  BOOST_TEST(av_switch_weight(-0.5 * w, w, a) == 0.5);  // S(1/2) = 1/2 (6/32 - 15/16 + 10/8), exact in binary
   // Non-increasing in mu (non-decreasing in z) on a fine grid through the ramp and past both ends;
   // S'(z) = 30 z^2 (1 - z)^2 >= 0, so any decrease would be a defect, not round-off: the Horner
   // form z^3 (10 + z (-15 + 6 z)) is evaluated with errors of a few ulps, far below the grid's
@@ -84,12 +105,15 @@ BOOST_AUTO_TEST_CASE(the_weight_is_zero_for_separating_pairs_one_beyond_the_widt
   double previous = 1.0;
   for (int k = 0; k <= 3000; ++k) {
     const double mu = -2.0 * w + k * (3.0 * w / 3000.0);
-    const double s = av_switch_weight(mu, w);
+    const double s = av_switch_weight(mu, w, a);
     BOOST_TEST(s <= previous);
     BOOST_TEST(s >= 0.0);
     BOOST_TEST(s <= 1.0);
     previous = s;
   }
+  // The weight of the degree-9 ramp: the same ends (its own checks in z are below).
+  for (double mu : {0.0, 1e-12, 1.4, 1e6}) BOOST_TEST(av_switch_weight(mu, w, kNonicSmoothstep) == 0.0);
+  for (double mu : {-1.4, -10.0}) BOOST_TEST(av_switch_weight(mu, w, kNonicSmoothstep) == 1.0);
 }
 
 BOOST_AUTO_TEST_CASE(the_smooth_viscosity_is_c2_at_both_ends_of_the_ramp_and_the_sharp_one_is_not) {
@@ -102,8 +126,8 @@ BOOST_AUTO_TEST_CASE(the_smooth_viscosity_is_c2_at_both_ends_of_the_ramp_and_the
   const double d = 1e-3;
   for (double z0 : {0.0, 1.0}) {
     BOOST_TEST_CONTEXT("z0 = " << z0) {
-      BOOST_TEST(jump1(av_switch_smoothstep, z0, d) <= 5.78 * d);
-      BOOST_TEST(jump2(av_switch_smoothstep, z0, d) <= 2.0 * 60.0 * d);
+      BOOST_TEST(jump1(quintic, z0, d) <= 5.78 * d);
+      BOOST_TEST(jump2(quintic, z0, d) <= 2.0 * 60.0 * d);
       BOOST_TEST(jump1(pi_smooth, z0, d) <= 10.0 * d);
       BOOST_TEST(jump2(pi_smooth, z0, d) <= 2.0 * 80.0 * d);
       // Halving d halves the estimates at most (they are O(d)): no jump hides below the bound.
@@ -120,6 +144,40 @@ BOOST_AUTO_TEST_CASE(the_smooth_viscosity_is_c2_at_both_ends_of_the_ramp_and_the
   BOOST_TEST(jump2(cubic, 0.0, d) > 2.0 * 60.0 * d);
 }
 
+// smooth's ramp (C^4 since 2026-12-18), the degree-9 smoothstep: values, monotone (S' = 630 z^4 (1 - z)^4 >= 0, so a
+// decrease on the grid would be a defect: the grid's increments exceed 630 (1e-3)^4 1e-3 ~ 6e-13
+// away from the ends, far above the Horner form's few-ulp error of ~1e-16 there), and C^4 at
+// both ends. Bounds of its derivatives on [0, 1] (computed from the polynomial's coefficients):
+// |S''| <= 9.38, |S'''| <= 78.8, |S''''| <= 623, |S^(5)| <= 15120 (at the ends, where it jumps to
+// 0 outside: C^4, not C^5). With d = 1e-3: J_k <= 2 k d M_{k+1}, i.e. J_1 <= 0.019, J_2 <= 0.32,
+// J_3 <= 3.8, J_4 <= 121; round-off in J_4 is ~16 ulp / d^4 ~ 2e-3. The control: the quintic's
+// third derivative jumps by 60 at z = 0, and J_3 sees it (about 60, sixteen times the C^4 bound).
+BOOST_AUTO_TEST_CASE(the_c4_ramp_is_c4_at_both_ends_and_the_quintic_is_not) {
+  BOOST_TEST(nonic(0.0) == 0.0);
+  BOOST_TEST(nonic(1.0) == 1.0);
+  BOOST_TEST(nonic(0.5) == 0.5);  // symmetric about 1/2: 1/2 in exact binary arithmetic
+  double previous = 0.0;
+  for (int k = 0; k <= 3000; ++k) {
+    const double s = nonic(-1.0 + k * (3.0 / 3000.0));
+    BOOST_TEST(s >= previous);
+    BOOST_TEST(s <= 1.0);
+    previous = s;
+  }
+  const double d = 1e-3;
+  const double bound[5] = {0.0, 2 * 1 * d * 9.38, 2 * 2 * d * 78.8, 2 * 3 * d * 623.0, 2 * 4 * d * 15120.0};
+  for (double z0 : {0.0, 1.0})
+    for (int k = 1; k <= 4; ++k)
+      BOOST_TEST(jump(nonic, k, z0, d) <= bound[k], "z0 = " << z0 << ", k = " << k);
+  const double quintic_j3 = jump(quintic, 3, 0.0, d);
+  BOOST_TEST(quintic_j3 > bound[3]);
+  // The jump itself: the forward difference is S''' at a point of [0, 3 d], within 3 d M4 = 1.08
+  // of 60 (the quintic's |S''''| <= 360), the backward one 0: J_3 within 1.8 % of 60; 5 % allowed.
+  BOOST_TEST(quintic_j3 == 60.0, boost::test_tools::tolerance(0.05));
+  // The quintic coefficients through the general Horner form are the old code's bits.
+  for (double z : {1e-3, 0.1, 0.25, 0.5, 0.7, 0.999})
+    BOOST_TEST(quintic(z) == z * z * z * (10.0 + z * (-15.0 + 6.0 * z)));
+}
+
 BOOST_AUTO_TEST_CASE(sharp_is_the_default_and_gives_the_bits_of_a_run_without_the_key) {
   const std::vector<double> without = drop_rhs({});
   // The default and the explicit key: the same code path, the same bits (the golden outputs check
@@ -128,6 +186,7 @@ BOOST_AUTO_TEST_CASE(sharp_is_the_default_and_gives_the_bits_of_a_run_without_th
   BOOST_TEST((drop_rhs({"av_switch=sharp", "av_switch_width=0.5"}) == without));
   // The control: smooth changes the right-hand side (a test that could not fail otherwise).
   BOOST_TEST(max_abs_difference(drop_rhs({"av_switch=smooth"}), without) > 0.0);
+  BOOST_TEST(max_abs_difference(drop_rhs({"av_switch=smooth-c2"}), drop_rhs({"av_switch=smooth"})) > 0.0);
   // standard-corrected SPH has the same term and the same key.
   const std::vector<double> sc = drop_rhs({}, "standard-corrected");
   BOOST_TEST((drop_rhs({"av_switch=sharp"}, "standard-corrected") == sc));
@@ -171,6 +230,8 @@ BOOST_AUTO_TEST_CASE(the_formulations_with_the_term_declare_the_keys) {
   }
   // Corrected SPH has no Monaghan term (its alpha is a physical viscosity): no switch to set.
   BOOST_TEST(!scene_parameters(scene, "corrected").has("av_switch"));
+  BOOST_TEST((MonaghanViscosityParameters::read(scene_parameters(scene, "standard", {"av_switch=smooth-c2"})).av_switch ==
+              MonaghanViscosityParameters::Switch::smooth_c2));
   BOOST_CHECK_THROW(scene_parameters(scene, "standard", {"av_switch=soft"}), std::exception);
   BOOST_CHECK_THROW(scene_parameters(scene, "standard", {"av_switch_width=0"}), std::exception);
 }

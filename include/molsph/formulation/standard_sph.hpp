@@ -7,7 +7,7 @@
 // with grad_i W_ij = W'(r_ij) (x_i - x_j) / r_ij and Monaghan's viscosity (24)-(26)
 //   Pi_ij = (-alpha c_ij mu_ij + beta mu_ij^2) / rho_ij  if v_ij . x_ij < 0, else 0,
 //   mu_ij = h v_ij . x_ij / (r_ij^2 + 0.01 h^2).
-// (`--set av_switch=smooth` replaces the "if" by a C^2 ramp of mu_ij, not in the paper; see
+// (`--set av_switch=smooth` replaces the "if" by a C^4 ramp of mu_ij, not in the paper; see
 // physics/monaghan_artificial_viscosity.hpp.)
 //
 // Reading of the printed equations (see paper/equations.md): the printed eq. (22) has a plus
