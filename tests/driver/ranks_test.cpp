@@ -7,6 +7,8 @@
 //   (the dam break's energy-rate column), in 2-D and 3-D, and on 3 ranks (oversubscribed) as on 2;
 // - a run stopped on 2 ranks (wall-time limit, SIGTERM to mpirun) resumes on 2 ranks or on one
 //   to the uninterrupted run's bytes;
+// - a failing run (the runaway guard, the state check) ends on 2 ranks with the one-process
+//   run's exit status, message, failure time and particle, and series.csv;
 // - summary.json says how many ranks ran;
 // - what is not distributed yet is refused on every rank with exit 2 and nothing written;
 // - a build without MPI refuses a launcher's world of several ranks instead of running N
@@ -84,6 +86,36 @@ BOOST_DATA_TEST_CASE(ranks_write_the_serial_run_byte_for_byte, bdata::make(kRank
   for (std::size_t at = many.output.find("ok: "); at != std::string::npos; at = many.output.find("ok: ", at + 1))
     ++lines;
   BOOST_TEST(lines == 1u, many.output);
+  fs::remove_all(serial);
+  fs::remove_all(parallel);
+}
+
+// A run that fails ends on 2 ranks as on one process: the same exit status (1, unstable), the
+// same message, summary status, failure time and particle, the same series.csv up to the
+// failure, and every rank ends (the command returns: no rank is left waiting). Two ways to fail:
+// the runaway guard stops a blown-up drop (standard-corrected SPH beyond its stability limit, as
+// in runaway_guard_test), and the state check after a step too long for the drop finds a
+// particle with a non-positive density.
+const std::vector<RankCase> kFailingCases = {
+    {"runaway_energy", 2, "elliptical-drop --formulation standard-corrected --cfl 1.3 --set density_diffusion=off"},
+    {"non_positive_density", 2, "elliptical-drop --dt 1e-3 --set runaway_guard=off --t-end 0.01"},
+};
+
+BOOST_DATA_TEST_CASE(a_failing_run_ends_on_ranks_as_on_one_process, bdata::make(kFailingCases), c) {
+  const fs::path serial = fresh_dir(std::string("ranks_fail_serial_") + c.name);
+  const fs::path parallel = fresh_dir(std::string("ranks_fail_parallel_") + c.name);
+  const std::string run = std::string("run ") + c.args + " --vtk off --quiet --threads 1 --output ";
+  const ProcessResult one = run_molsph(run + serial.string());
+  BOOST_REQUIRE_MESSAGE(one.status == 1, one.output);  // the case must fail for the test to mean anything
+  const ProcessResult many = run_shell(fmt_command(c.ranks, run + parallel.string()));
+  BOOST_TEST(many.status == one.status, many.output);
+  const std::string s1 = read_file(serial / "summary.json"), s2 = read_file(parallel / "summary.json");
+  for (const char* key : {"status", "message", "t_failed", "failed_particle", "steps"})
+    BOOST_TEST(json_value(s2, key) == json_value(s1, key), key);
+  BOOST_TEST(read_file(parallel / "series.csv") == read_file(serial / "series.csv"));
+  // The message line the user reads, once, from rank 0.
+  const std::string line = "molsph: " + json_value(s1, "message").substr(1, 40);
+  BOOST_TEST(many.output.find(line) != std::string::npos, many.output);
   fs::remove_all(serial);
   fs::remove_all(parallel);
 }
