@@ -25,7 +25,8 @@
 // C^2: the first smooth switch (called `smooth` until 2026-12-18), with which RK4 and
 // Dormand-Prince reach their orders on the drop but the order-6 Verner method only 4.2-4.9,
 // because a step across the jump of the ramp's third derivative makes a local error O(dt^4);
-// with the C^4 ramp Verner measures 5.6-6.5 (paper/convergence.md). Separating pairs (mu_ij >= 0) get no viscosity, as with the sharp switch, and
+// with the C^4 ramp Verner measures 5.6-6.5 (paper/convergence.md). Separating pairs
+// (mu_ij >= 0) get no viscosity, as with the sharp switch, and
 // pairs approaching faster than w get eq. (24) unchanged. The width is w = av_switch_width * c0,
 // a fraction of the reference sound speed c0 = sqrt(gamma B / rho0) (a constant over the run, so
 // S depends on mu_ij alone); its default and why are at MonaghanViscosityParameters. `sharp`
@@ -81,7 +82,8 @@ struct MonaghanViscosityParameters {
   Switch av_switch = Switch::sharp;  // sharp: eq. (24) as printed
   // w / c0 of the smooth switch. 1e-3: 1.4 m/s on the drop (c0 = 1414 m/s), 0.063 m/s on the
   // dam break (c0 = 62.6 m/s). Measured on the drop with the C^2 ramp (paper/convergence.md,
-  // 2026-12-17; 1308 particles; the C^4 ramp keeps the width, measured 2026-12-18): at 1e-3 Dormand-Prince measures order 5.0 from dt = 1e-5 s on, at 1e-4 only 3.2-3.6
+  // 2026-12-17; 1308 particles; the C^4 ramp keeps the width, measured 2026-12-18): at 1e-3
+  // Dormand-Prince measures order 5.0 from dt = 1e-5 s on, at 1e-4 only 3.2-3.6
   // over dt = 1e-5 to 2.5e-6 s (a step then does not resolve the ramp: the pairs' mu_ij change by
   // about 2 h A^2 dt ~ 0.01 m/s a step in the mean flow, more in its acoustic noise); the largest
   // error of a over the paper's run moves from 0.8153 % (sharp) to 0.8150 % at 1e-3, 0.8111 % at
@@ -118,8 +120,9 @@ struct MonaghanViscosityParameters {
     MonaghanViscosityParameters v;
     v.alpha = p.real("alpha");
     v.beta = p.real("beta");
-    const std::string name = p.choice("av_switch");
-    v.av_switch = name == "smooth" ? Switch::smooth : name == "smooth-c2" ? Switch::smooth_c2 : Switch::sharp;
+    const std::string name = p.choice("av_switch");  // one of switch_name's (declare_choice checked)
+    for (const Switch s : {Switch::sharp, Switch::smooth, Switch::smooth_c2})
+      if (name == switch_name(s)) v.av_switch = s;
     v.av_switch_width = p.real("av_switch_width");
     return v;
   }

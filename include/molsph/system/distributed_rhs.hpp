@@ -122,25 +122,20 @@ class RankSlice {
   }
 
   /// Gathers every rank's owned amplification onto rank 0's `amplification` (n values), and
-  /// every rank's outcome; rank 0 throws the first failure in rank order.
+  /// every rank's outcome; rank 0 throws the reported failure (reported_failure).
   void gather_amplification(const mpi::Outcome& mine, std::vector<double>* amplification) {
-    std::vector<long>& counts = amplification_counts_;
-    std::vector<long>& offsets = amplification_offsets_;
-    if (counts.empty())
-      for (std::size_t r = 0; r + 1 < bounds_.size(); ++r) {
-        counts.push_back(bounds_[r + 1] - bounds_[r]);
-        offsets.push_back(bounds_[r]);
-      }
+    block_layout(1, amplification_counts_, amplification_offsets_);
     const long owned = end_ - begin_;
     const double* send = nullptr;
     if (mine.code == 0) {
       send = local_system_->amplification().data() + first_owned_;
     } else {
-      zeros_.assign(static_cast<std::size_t>(Dim * owned), 0.0);
+      zeros_.assign(static_cast<std::size_t>(owned), 0.0);
       send = zeros_.data();
     }
     if (amplification) amplification->resize(static_cast<std::size_t>(n_));
-    mpi::gather(send, owned, amplification ? amplification->data() : nullptr, counts, offsets);
+    mpi::gather(send, owned, amplification ? amplification->data() : nullptr, amplification_counts_,
+                amplification_offsets_);
     throw_first_failure(mpi::gather_outcomes(mine));
   }
 
@@ -155,16 +150,12 @@ class RankSlice {
       const long width = b == StateBlock::density ? 1 : Dim;
       std::vector<long>& counts = counts_[static_cast<std::size_t>(b)];
       std::vector<long>& offsets = offsets_[static_cast<std::size_t>(b)];
-      if (counts.empty())
-        for (std::size_t r = 0; r + 1 < bounds_.size(); ++r) {
-          counts.push_back(width * (bounds_[r + 1] - bounds_[r]));
-          offsets.push_back(width * bounds_[r]);
-        }
+      block_layout(width, counts, offsets);
       const double* send = nullptr;
       if (mine.code == 0) {
         send = local_dot.data() + local_layout_.offset(b) + width * first_owned_;
       } else {
-        zeros_.assign(static_cast<std::size_t>(Dim * owned), 0.0);
+        zeros_.assign(static_cast<std::size_t>(width * owned), 0.0);
         send = zeros_.data();
       }
       mpi::gather(send, width * owned, ydot ? ydot + full.offset(b) : nullptr, counts, offsets);
@@ -268,6 +259,16 @@ class RankSlice {
     if (o->code == 1 || o->code == 4) throw UnstableError(o->message, o->particle);
     if (o->code == 2) throw std::bad_alloc();
     throw std::runtime_error(o->message);
+  }
+
+  /// The gather's layout of a block-wise quantity with `width` values a particle: rank r's
+  /// counts[r] values land at offsets[r]. Filled once for the current blocks (set_bounds clears).
+  void block_layout(long width, std::vector<long>& counts, std::vector<long>& offsets) const {
+    if (!counts.empty()) return;
+    for (std::size_t r = 0; r + 1 < bounds_.size(); ++r) {
+      counts.push_back(width * (bounds_[r + 1] - bounds_[r]));
+      offsets.push_back(width * bounds_[r]);
+    }
   }
 
   /// Runs `work`, turning what it throws into this rank's outcome.
