@@ -33,11 +33,11 @@
 
 #include <Eigen/Core>
 #include <Eigen/LU>
-#include <Eigen/SVD>
 #include <span>
 
 #include "molsph/correction/fallback_blend.hpp"
 #include "molsph/correction/shepard_kernel.hpp"
+#include "molsph/correction/smallest_singular_value.hpp"
 #include "molsph/neighbour/neighbour_list.hpp"
 
 namespace molsph {
@@ -106,8 +106,7 @@ class GradientCorrection {
     const double inv_s = 1.0 / shepard.sum;
     const Matrix moment = inv_s * first_moment_of_gradient -
                           (inv_s * inv_s) * shepard.sum_gradient * first_moment.transpose();  // L
-    const Eigen::JacobiSVD<Matrix> svd(moment);
-    out.condition = svd.singularValues()[Dim - 1];  // descending order
+    out.condition = smallest_singular_value<Dim>(moment);
     out.safe_weight = blend_.safe_weight(out.condition);
     out.correction = out.safe_weight * Matrix::Identity();
     if (out.safe_weight < 1.0) out.correction.noalias() += (1.0 - out.safe_weight) * moment.inverse();

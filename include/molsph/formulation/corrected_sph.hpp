@@ -201,25 +201,32 @@ CorrectionCounters compute_corrected_gradients(const GradientCorrection<Dim, Ker
 /// is the norm's bound of gradient_correction.hpp: about 1 in the interior (q = 0.9-1.02), 2.1-2.8
 /// at free surfaces and corners (q = 0.36-0.47), never above 1 / q_lo where the blend starts.
 /// It is clamped to >= 1: where q slightly exceeds 1 the kernel's own estimate is kept, so a
-/// corrected run's step never exceeds standard SPH's rule. `volume` is scratch (V_j at y).
-template <int Dim, class Kernel, class State>
+/// corrected run's step never exceeds standard SPH's rule. `volume` is scratch (V_j at y). The
+/// moments are summed by the evaluation's tiled sweep (`tiles`, re-tiled only when `nl` changes),
+/// in each list's order as GradientCorrection::at summed them: the rule went from 22 % to 14 %
+/// of a corrected drop run (perf, 2e4 particles, 2026-12-22). The rule's state is not one the
+/// integrator evaluated (modified Euler evaluates at its predicted state, the SUNDIALS tables
+/// at their stages), so the evaluation's gradients cannot be reused: a bitwise stamp of the
+/// state was tried and matched only for the explicit midpoint rule.
+template <int Dim, class Kernel, class State, int L>
 void correction_amplification(const GradientCorrection<Dim, Kernel>& correction, const State& y,
-                              const NeighbourList& nl, const Eigen::VectorXd& mass, Eigen::VectorXd& volume,
-                              std::span<double> amplification, long moving) {
+                              const NeighbourList& nl, TiledNeighbourList<L>& tiles, const Eigen::VectorXd& mass,
+                              Eigen::VectorXd& volume, std::span<double> amplification, long moving) {
+  using Vector = Eigen::Matrix<double, Dim, 1>;
   const long n = y.particles();
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) volume[i] = mass[i] / y.rho[i];
   // Wall particles (from `moving` on) are not integrated: no step rule applies to them.
   const long moving_n = std::min(n, moving);
   for (long i = moving_n; i < n; ++i) amplification[static_cast<std::size_t>(i)] = 1.0;
-#pragma omp parallel for schedule(static)
-  for (long i = 0; i < moving_n; ++i) {
-    const std::span<const ParticleIndex> list(nl.indices.data() + nl.begin(i),
-                                              static_cast<std::size_t>(nl.end(i) - nl.begin(i)));
-    const CorrectedGradient<Dim> g = correction.at(y.x.col(i), list, y.x, volume);
-    const double bound = g.condition > 0.0 ? (1.0 - g.safe_weight) / g.condition + g.safe_weight : 1.0;
-    amplification[static_cast<std::size_t>(i)] = std::max(1.0, bound);
-  }
+  tiles.update(nl, n);
+  tiled_corrected_gradients<false>(correction, y.x.data(), volume.data(), nullptr, nl, tiles, moving_n,
+                                   [&](long i, const CorrectedGradient<Dim>& g, const Vector&) {
+                                     const double bound = g.condition > 0.0
+                                                              ? (1.0 - g.safe_weight) / g.condition + g.safe_weight
+                                                              : 1.0;
+                                     amplification[static_cast<std::size_t>(i)] = std::max(1.0, bound);
+                                   });
 }
 
 template <int Dim, class Kernel, CorrectedMomentum Form, bool Diffusion = false>
@@ -333,7 +340,8 @@ class CorrectedSph final : public Formulation<Dim> {
 
   bool signal_amplification(const ConstStateView<Dim>& y, const NeighbourList& nl,
                             std::span<double> amplification) override {
-    correction_amplification(correction_, y, nl, model_.mass, step_volume_, amplification, model_.moving_particles());
+    correction_amplification(correction_, y, nl, tiles_, model_.mass, step_volume_, amplification,
+                             model_.moving_particles());
     return true;
   }
 
@@ -355,7 +363,7 @@ class CorrectedSph final : public Formulation<Dim> {
   std::vector<Vector> weighted_shepard_;
   CorrectionCounters counters_;
   DensityDiffusionTerm<Dim, Diffusion> diffusion_;
-  TiledNeighbourList<kPairLanes> tiles_;  // of the last evaluation's list, for the correction sweep
+  TiledNeighbourList<kPairLanes> tiles_;  // of the last list swept (an evaluation's or the step rule's)
 };
 
 /// Corrected SPH's registry entry (registry.hpp).

@@ -184,7 +184,8 @@ class StandardCorrectedSph final : public Formulation<Dim> {
 
   bool signal_amplification(const ConstStateView<Dim>& y, const NeighbourList& nl,
                             std::span<double> amplification) override {
-    correction_amplification(correction_, y, nl, model_.mass, step_volume_, amplification, model_.moving_particles());
+    correction_amplification(correction_, y, nl, tiles_, model_.mass, step_volume_, amplification,
+                             model_.moving_particles());
     return true;
   }
 
@@ -201,7 +202,7 @@ class StandardCorrectedSph final : public Formulation<Dim> {
   std::vector<CorrectedGradient<Dim>> gradient_;
   CorrectionCounters counters_;
   DensityDiffusionTerm<Dim, Diffusion> diffusion_;
-  TiledNeighbourList<kPairLanes> tiles_;  // of the last evaluation's list, for the correction sweep
+  TiledNeighbourList<kPairLanes> tiles_;  // of the last list swept (an evaluation's or the step rule's)
 };
 
 /// Standard-corrected SPH's registry entry (registry.hpp).
