@@ -1,7 +1,8 @@
-// The closed-form smallest singular value of a 2 x 2 matrix (correction/smallest_singular_value.hpp),
-// the gradient correction's condition measure q, against Eigen's JacobiSVD: on matrices whose
-// singular values are known exactly, on matrices from the drop's free surface and corners
-// (conditions 0.3-1), on nearly singular and singular ones, and on random matrices.
+// The smallest singular value of correction/smallest_singular_value.hpp, the gradient correction's
+// condition measure q, against Eigen's JacobiSVD: in 2-D (closed form) on matrices whose singular
+// values are known exactly (ratios 1 to 1e-12, the drop's free surfaces and corners being
+// 0.3-0.5), on singular, zero and NaN matrices and on random matrices; in 3-D (the eigenvalues of
+// M^T M) on known singular values and random matrices.
 #include <boost/test/unit_test.hpp>
 #include <boost/test/data/test_case.hpp>
 
@@ -10,6 +11,7 @@
 #include <random>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 
 #include "molsph/correction/smallest_singular_value.hpp"
@@ -85,6 +87,53 @@ BOOST_AUTO_TEST_CASE(random_matrices_agree_with_jacobi_svd) {
   }
   BOOST_TEST_MESSAGE("largest |q - q_jacobi| / sigma_max over 1e5 random matrices: " << worst);
   BOOST_TEST(worst <= kUlps);
+}
+
+BOOST_AUTO_TEST_SUITE_END()
+
+BOOST_AUTO_TEST_SUITE(smallest_singular_value_3d)
+
+using Matrix3 = Eigen::Matrix3d;
+
+// lambda_min(M^T M) is backward stable to eps |M|^2, so q = sqrt(lambda_min) is off by up to
+// about eps sigma_max^2 / (2 q): round-off where q is read (q >= q_lo ~ 0.3 sigma_max), larger
+// for a nearly singular M, where the fallback blend has s = 1 and does not use q. The bound
+// below is 16 times that first-order error (measured: 3.1 eps sigma_max^2 / q at most).
+double tolerance_3d(double largest, double smallest) {
+  return kUlps * largest * largest / std::max(smallest, 1e-300);
+}
+
+BOOST_DATA_TEST_CASE(known_singular_values, bdata::make({1.0, 0.9, 0.47, 0.3, 1.0e-3}), ratio) {
+  for (const double s1 : {1.0, 2.5}) {
+    const Eigen::Vector3d sigma(s1, s1 * std::sqrt(ratio), s1 * ratio);  // s1 >= s2 >= s3
+    for (const double a : {0.0, 0.4, 2.2}) {
+      const Matrix3 u = Eigen::AngleAxisd(a, Eigen::Vector3d(1.0, 2.0, 3.0).normalized()).toRotationMatrix();
+      const Matrix3 v = Eigen::AngleAxisd(1.3 * a + 0.2, Eigen::Vector3d(-2.0, 0.5, 1.0).normalized()).toRotationMatrix();
+      const Matrix3 m = u * sigma.asDiagonal() * v.transpose();
+      const double q = smallest_singular_value<3>(m);
+      BOOST_TEST(std::abs(q - sigma[2]) <= tolerance_3d(s1, sigma[2]), "q = " << q << " against " << sigma[2]);
+    }
+  }
+  BOOST_TEST(smallest_singular_value<3>(Matrix3::Identity()) == 1.0);
+  BOOST_TEST(smallest_singular_value<3>(Matrix3::Zero()) == 0.0);
+  Matrix3 nan = Matrix3::Identity();
+  nan(2, 0) = std::numeric_limits<double>::quiet_NaN();
+  BOOST_TEST(std::isnan(smallest_singular_value<3>(nan)));
+}
+
+BOOST_AUTO_TEST_CASE(random_matrices_agree_with_jacobi_svd) {
+  std::mt19937_64 rng(20261223);
+  std::uniform_real_distribution<double> entry(-2.0, 2.0);
+  double worst = 0.0;  // |q - q_jacobi| in units of eps sigma_max^2 / q_jacobi
+  for (int k = 0; k < 20000; ++k) {
+    Matrix3 m;
+    for (int e = 0; e < 9; ++e) m(e) = entry(rng);
+    const Eigen::Vector3d sv = Eigen::JacobiSVD<Matrix3>(m).singularValues();
+    const double difference = std::abs(smallest_singular_value<3>(m) - sv[2]);
+    worst = std::max(worst, difference / (std::numeric_limits<double>::epsilon() * sv[0] * sv[0] / sv[2]));
+    BOOST_TEST_REQUIRE(difference <= tolerance_3d(sv[0], sv[2]), "matrix " << k);
+  }
+  BOOST_TEST_MESSAGE("3-D: largest |q - q_jacobi| / (eps sigma_max^2 / q) over 2e4 random matrices: " << worst);
 }
 
 BOOST_AUTO_TEST_SUITE_END()

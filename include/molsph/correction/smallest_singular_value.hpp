@@ -10,13 +10,17 @@
 // is taken as |det M| / (Q + R) rather than |Q - R|, which would cancel where the matrix is
 // nearly singular (q -> 0 at a free surface's sparse rim, where the fallback blend reads it).
 // Eigen's JacobiSVD gave the same values to round-off but was 25 % of a corrected run's time
-// (perf, drop 2e4 particles, 2026-12-22). 3-D keeps JacobiSVD.
+// (perf, drop 2e4 particles, 2026-12-22).
+//
+// 3-D from the smallest eigenvalue of M^T M (below): 12 % of a corrected 3-D drop run against
+// JacobiSVD's 18.5 % (perf, 4032 particles). A closed form through the characteristic cubic was
+// not used: its roots are ill-conditioned where M ~ I (a near-triple root), the interior.
 #pragma once
 
 #include <cmath>
 
 #include <Eigen/Core>
-#include <Eigen/SVD>
+#include <Eigen/Eigenvalues>
 
 namespace molsph {
 
@@ -29,8 +33,13 @@ template <int Dim>
     if (!(largest > 0.0)) return largest;  // the zero matrix (0), or a NaN entry (NaN)
     return std::abs(m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0)) / largest;
   } else {
-    const Eigen::JacobiSVD<Eigen::Matrix<double, Dim, Dim>> svd(m);
-    return svd.singularValues()[Dim - 1];  // descending order
+    // sigma_min^2 = lambda_min(M^T M) by Eigen's tridiagonal QL solver (eigenvalues only), backward
+    // stable: lambda_min to eps |M|^2, so sigma_min to eps |M|^2 / (2 sigma_min), round-off
+    // wherever the fallback blend and the step rule read q (q >= q_lo; below it s = 1).
+    const Eigen::Matrix<double, Dim, Dim> gram = m.transpose() * m;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, Dim, Dim>> eigen(gram, Eigen::EigenvaluesOnly);
+    const double smallest = eigen.eigenvalues()[0];  // ascending order
+    return smallest > 0.0 ? std::sqrt(smallest) : (std::isnan(smallest) ? smallest : 0.0);
   }
 }
 
