@@ -6,6 +6,7 @@
 #include <boost/test/unit_test.hpp>
 #include <boost/test/data/test_case.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
