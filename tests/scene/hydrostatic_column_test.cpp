@@ -3,11 +3,11 @@
 // coarse spacing dx = 0.05 m (20 x 40 particles: seconds a run). The column must stay at rest
 // and the probe must read the hydrostatic pressure.
 //
-// With the Lennard-Jones walls none of the three formulations passes, and none can: the walls are
-// outside the sums, so the rows next to them have a one-sided support that leaves the wall column
-// 3.5-23 % short of its vertical support, which the walls' central forces cannot supply (measured
-// accelerations, and a gravity ramp that does not help, in paper/dam_break.md, "The column at
-// rest"). Each case is marked with the number of its assertions that fail (expected_failures: the case fails if more fail, and Boost reports it
+// With the Lennard-Jones walls none of the three formulations passes: the walls are outside the
+// sums, so the rows next to them have a one-sided support, loaded into the walls at 17-54 g and
+// 3.5-23 % short of vertical support at t = 0 (paper/dam_break.md, "The column at rest", with a
+// gravity ramp and a stiffer wall tried, neither enough). Each case is marked with the number of
+// its assertions that fail (expected_failures: the case fails if more fail, and Boost reports it
 // when fewer do), with the measured values below, so that a fix shows and a regression fails.
 // The tolerances are not loosened. Measured (Release, modified Euler, CFL 0.3, 2026-12-17):
 //   standard:            ok to 2 s; largest speed 0.232 sqrt(g H) (1.03 m/s at t = 0.3 s: the
