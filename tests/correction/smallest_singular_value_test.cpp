@@ -24,18 +24,14 @@ namespace {
 
 using Matrix2 = Eigen::Matrix2d;
 
-Matrix2 rotation(double angle) {
-  Matrix2 r;
-  r << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
-  return r;
-}
+Matrix2 rotation(double angle) { return Eigen::Rotation2Dd(angle).toRotationMatrix(); }
 
 double jacobi_smallest(const Matrix2& m) { return Eigen::JacobiSVD<Matrix2>(m).singularValues()[1]; }
 
 // Both the closed form and JacobiSVD are backward stable: each returns the singular values of a
 // matrix within a few ulps of m in norm, so they differ by at most a few eps * sigma_max (the
 // smallest one is not relatively accurate when sigma_min << sigma_max, for either). 16 eps is
-// a margin of 4-8 over the largest difference of the random cases (measured: 3.4 eps over 1e5 of them).
+// a margin of about 5 over the largest difference of the random cases (measured: 3.4 eps over 1e5).
 constexpr double kUlps = 16.0 * std::numeric_limits<double>::epsilon();
 
 }  // namespace
