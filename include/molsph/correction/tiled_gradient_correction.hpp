@@ -12,6 +12,11 @@
 // with another rounding (tests/formulation/density_diffusion_test.cpp compares the two). A lane
 // past the end of its own list is padded with its particle itself, whose W(0) is not zero: those
 // steps are masked (their volume weight is 0).
+//
+// With WithVelocity the same sweep also gives the velocity gradient of corrected SPH's eq. (33),
+// grad v_i = sum_j V_j (v_j - v_i) G_ij^T, by the same factoring applied to each component of v:
+// (grad v_i)_ab = <grad v_a>_i,b. Corrected SPH then needs no pass of its own for it
+// (formulation/corrected_sph.hpp).
 #pragma once
 
 #include <cmath>
@@ -28,11 +33,14 @@ namespace molsph {
 /// For the particles [0, moving) of `tiles` (built from `nl`): calls store(i, G_i, <grad f>_i)
 /// with the corrected gradient of particle i and, when WithField, the renormalised gradient of
 /// the field f (else a zero vector). x: positions, particle-major (Dim a particle); volume: V_j;
-/// field: f_j (read only when WithField). Runs the blocks in parallel; store must not throw.
-template <bool WithField, int Dim, class Kernel, int L, class Store>
+/// field: f_j (read only when WithField). With WithVelocity, store(i, G_i, <grad f>_i, grad v_i)
+/// with grad v_i of eq. (33) from velocity_all (particle-major, Dim a particle). Runs the blocks
+/// in parallel; store must not throw.
+template <bool WithField, bool WithVelocity = false, int Dim, class Kernel, int L, class Store>
 void tiled_corrected_gradients(const GradientCorrection<Dim, Kernel>& correction, const double* x_all,
                                const double* volume_all, const double* field_all, const NeighbourList& nl,
-                               const TiledNeighbourList<L>& tiles, long moving, Store&& store) {
+                               const TiledNeighbourList<L>& tiles, long moving, Store&& store,
+                               [[maybe_unused]] const double* velocity_all = nullptr) {
   using Vector = Eigen::Matrix<double, Dim, 1>;
   using Matrix = Eigen::Matrix<double, Dim, Dim>;
   const Kernel kernel_all = correction.kernel();
@@ -41,10 +49,14 @@ void tiled_corrected_gradients(const GradientCorrection<Dim, Kernel>& correction
     const double* __restrict const x = x_all;
     const double* __restrict const volume = volume_all;
     [[maybe_unused]] const double* __restrict const f = field_all;
+    [[maybe_unused]] const double* __restrict const v = velocity_all;
     const Kernel kernel = kernel_all;
     double xi[Dim][L], count[L], s[L], gs[Dim][L], pm[Dim * Dim][L], fm[Dim][L];
     [[maybe_unused]] double fi[L], aw[L], ag[Dim][L];
+    // sum_j V_j (v_j - v_i)_a W_ij and sum_j V_j (v_j - v_i)_a (grad_i W_ij)_b, with v_i
+    [[maybe_unused]] double vi[Dim][L], avw[Dim][L], avg[Dim * Dim][L];
     load_lanes<Dim>(t, x, xi);
+    if constexpr (WithVelocity) load_lanes<Dim>(t, v, vi);
     for (int l = 0; l < L; ++l) {
       const long i = t.i[l];
       count[l] = static_cast<double>(nl.end(i) - nl.begin(i));
@@ -55,6 +67,10 @@ void tiled_corrected_gradients(const GradientCorrection<Dim, Kernel>& correction
         fi[l] = f[i];
         aw[l] = 0.0;
         for (int a = 0; a < Dim; ++a) ag[a][l] = 0.0;
+      }
+      if constexpr (WithVelocity) {
+        for (int a = 0; a < Dim; ++a) avw[a][l] = 0.0;
+        for (int ab = 0; ab < Dim * Dim; ++ab) avg[ab][l] = 0.0;
       }
     }
     for (int st = 0; st < t.width; ++st) {
@@ -91,6 +107,15 @@ void tiled_corrected_gradients(const GradientCorrection<Dim, Kernel>& correction
 #pragma GCC unroll 3
           for (int a = 0; a < Dim; ++a) ag[a][l] += df * vgrad[a];
         }
+        if constexpr (WithVelocity) {
+#pragma GCC unroll 3
+          for (int a = 0; a < Dim; ++a) {
+            const double dv = v[Dim * j + a] - vi[a][l];
+            avw[a][l] += dv * vw;
+#pragma GCC unroll 3
+            for (int b = 0; b < Dim; ++b) avg[Dim * a + b][l] += dv * vgrad[b];
+          }
+        }
       }
     }
     for (int l = 0; l < t.lanes; ++l) {
@@ -110,7 +135,17 @@ void tiled_corrected_gradients(const GradientCorrection<Dim, Kernel>& correction
         for (int a = 0; a < Dim; ++a) a_g[a] = ag[a][l];
         field_gradient = g.scaled_correction * a_g - aw[l] * g.shepard_term;
       }
-      store(t.first + l, g, field_gradient);
+      if constexpr (WithVelocity) {
+        Matrix velocity_gradient;  // row a: <grad v_a>_i = (A_i / S_i) a_g(v_a) - a_w(v_a) A_i grad S_i / S_i^2
+        for (int a = 0; a < Dim; ++a) {
+          Vector a_g;
+          for (int b = 0; b < Dim; ++b) a_g[b] = avg[Dim * a + b][l];
+          velocity_gradient.row(a) = (g.scaled_correction * a_g - avw[a][l] * g.shepard_term).transpose();
+        }
+        store(t.first + l, g, field_gradient, velocity_gradient);
+      } else {
+        store(t.first + l, g, field_gradient);
+      }
     }
   });
 }

@@ -172,22 +172,36 @@ CorrectedGradient<Dim> plain_kernel_gradient() {
 /// pass every corrected formulation starts with. Particles from `moving` on are fixed wall
 /// particles: they get plain_kernel_gradient() and are not counted. One tiled sweep
 /// (correction/tiled_gradient_correction.hpp); with the density diffusion on (`diffusion` a
-/// DensityDiffusionAntuono2010) the same sweep stores its <grad rho>^L_i.
-template <int Dim, class Kernel, class State, int L, class Diffusion>
+/// DensityDiffusionAntuono2010) the same sweep stores its <grad rho>^L_i, and with WithVelocity
+/// each particle's velocity gradient of eq. (33) in `velocity_gradients` (the wall particles'
+/// rows of it are not computed here: the caller sets them).
+template <bool WithVelocity = false, int Dim, class Kernel, class State, int L, class Diffusion>
 CorrectionCounters compute_corrected_gradients(const GradientCorrection<Dim, Kernel>& correction, const State& y,
                                                const NeighbourList& nl, const TiledNeighbourList<L>& tiles,
                                                const Eigen::VectorXd& volume, std::vector<CorrectedGradient<Dim>>& out,
-                                               long moving, Diffusion& diffusion) {
+                                               long moving, Diffusion& diffusion,
+                                               std::vector<Eigen::Matrix<double, Dim, Dim>>* velocity_gradients = nullptr) {
   using Vector = Eigen::Matrix<double, Dim, 1>;
+  using Matrix = Eigen::Matrix<double, Dim, Dim>;
   constexpr bool with_diffusion = std::is_same_v<Diffusion, DensityDiffusionAntuono2010<Dim>>;
   const long n = std::min(y.particles(), moving);
   for (long i = n; i < y.particles(); ++i) out[static_cast<std::size_t>(i)] = plain_kernel_gradient<Dim>();
-  tiled_corrected_gradients<with_diffusion>(
-      correction, y.x.data(), volume.data(), y.rho.data(), nl, tiles, n,
-      [&](long i, const CorrectedGradient<Dim>& g, [[maybe_unused]] const Vector& density_gradient) {
-        out[static_cast<std::size_t>(i)] = g;
-        if constexpr (with_diffusion) diffusion.set_density_gradient(i, density_gradient);
-      });
+  const auto keep = [&](long i, const CorrectedGradient<Dim>& g, [[maybe_unused]] const Vector& density_gradient) {
+    out[static_cast<std::size_t>(i)] = g;
+    if constexpr (with_diffusion) diffusion.set_density_gradient(i, density_gradient);
+  };
+  if constexpr (WithVelocity) {
+    tiled_corrected_gradients<with_diffusion, true>(
+        correction, y.x.data(), volume.data(), y.rho.data(), nl, tiles, n,
+        [&](long i, const CorrectedGradient<Dim>& g, const Vector& density_gradient, const Matrix& grad_v) {
+          keep(i, g, density_gradient);
+          (*velocity_gradients)[static_cast<std::size_t>(i)] = grad_v;
+        },
+        y.v.data());
+  } else {
+    (void)velocity_gradients;
+    tiled_corrected_gradients<with_diffusion>(correction, y.x.data(), volume.data(), y.rho.data(), nl, tiles, n, keep);
+  }
   return count_corrections(out, 0, n);
 }
 
@@ -260,29 +274,19 @@ class CorrectedSph final : public Formulation<Dim> {
       pressure_[i] = model_.eos.pressure(y.rho[i]);
     }
 
+    // The corrections and, in the same sweep, the velocity gradient (33) (and <grad rho>^L_i).
     tiles_.update(nl, n);
-    counters_ =
-        compute_corrected_gradients(correction_, y, nl, tiles_, volume_, gradient_, model_.moving_particles(), diffusion_);
+    counters_ = compute_corrected_gradients<true>(correction_, y, nl, tiles_, volume_, gradient_, moving, diffusion_,
+                                                  &velocity_gradient_);
+    // The wall particles' (inside the sums) velocity gradient is not used (below).
+    for (long i = std::min(n, moving); i < n; ++i) velocity_gradient_[static_cast<std::size_t>(i)].setZero();
 
-    // Velocity gradient (33), stress (2), continuity (31) (+ density diffusion when on).
+    // Stress (2) and continuity (31) from each particle's velocity gradient.
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) {
       const auto si = static_cast<std::size_t>(i);
       const CorrectedGradient<Dim>& g = gradient_[si];
-      const auto xi = y.x.col(i);
-      const auto vi = y.v.col(i);
-      Matrix grad_v = Matrix::Zero();
-      [[maybe_unused]] double diffusion = 0.0;  // sum_j V_j psi_ij . grad_i W_ij
-      for (long s = nl.begin(i); s < nl.end(i); ++s) {
-        const long j = nl.indices[static_cast<std::size_t>(s)];
-        const Vector dx = xi - y.x.col(j);
-        const double r = dx.norm();
-        const Vector grad_w = kernel_.gradient_factor(r) * dx;
-        const Vector gij = g(kernel_.value(r), grad_w);
-        grad_v.noalias() += (volume_[j] * (y.v.col(j) - vi)) * gij.transpose();
-        if constexpr (Diffusion) diffusion += diffusion_.pair(y, i, j, dx, r * r, grad_w, volume_[j]);
-      }
-      velocity_gradient_[si] = grad_v;
+      const Matrix& grad_v = velocity_gradient_[si];
       const double div_v = grad_v.trace();
       const Matrix strain_rate = 0.5 * (grad_v + grad_v.transpose());
       // A wall particle inside the sums (i >= moving) carries its pressure only: its velocity
@@ -294,8 +298,7 @@ class CorrectedSph final : public Formulation<Dim> {
       stress_[si] = 2.0 * viscous * strain_rate;
       stress_[si].diagonal().array() -= pressure_[i] + (2.0 / 3.0) * viscous * div_v;
       dydt.rho[i] = -y.rho[i] * div_v;
-      if constexpr (Diffusion) dydt.rho[i] += diffusion_.coefficient() * diffusion;
-      dydt.x.col(i) = vi;
+      dydt.x.col(i) = y.v.col(i);
       if constexpr (Form == CorrectedMomentum::variational) {
         // V_j T_j A_j / S_j and V_j T_j A_j grad S_j / S_j^2: the two parts of V_j T_j G_ji.
         weighted_stress_[si] = volume_[i] * stress_[si] * g.scaled_correction;
@@ -303,28 +306,28 @@ class CorrectedSph final : public Formulation<Dim> {
       }
     }
 
-    // Momentum (30).
+    // Momentum (30), and the density diffusion's D_i added to eq. (31) in the same pass.
+    if constexpr (Form == CorrectedMomentum::variational) {
+      tiled_variational_momentum(y, nl, dydt);
+    } else {
 #pragma omp parallel for schedule(static)
-    for (long i = 0; i < n; ++i) {
-      const auto si = static_cast<std::size_t>(i);
-      const auto xi = y.x.col(i);
-      Vector force = Vector::Zero();  // rho_i dv_i/dt
-      for (long s = nl.begin(i); s < nl.end(i); ++s) {
-        const long j = nl.indices[static_cast<std::size_t>(s)];
-        const auto sj = static_cast<std::size_t>(j);
-        const Vector dx = xi - y.x.col(j);
-        const double r = dx.norm();
-        const double w = kernel_.value(r);
-        const Vector grad_w = kernel_.gradient_factor(r) * dx;  // grad_{x_i} W(x_i - x_j)
-        if constexpr (Form == CorrectedMomentum::collocation) {
-          force.noalias() += volume_[j] * ((stress_[sj] - stress_[si]) * gradient_[si](w, grad_w));
-        } else {
-          // -V_j T_j G_ji with G_ji = (A_j / S_j) grad_{x_j} W(x_j - x_i) - W_ij A_j grad S_j / S_j^2
-          // and grad_{x_j} W(x_j - x_i) = -grad_w.
-          force.noalias() += weighted_stress_[sj] * grad_w + w * weighted_shepard_[sj];
+      for (long i = 0; i < n; ++i) {
+        const auto si = static_cast<std::size_t>(i);
+        const auto xi = y.x.col(i);
+        Vector force = Vector::Zero();  // rho_i dv_i/dt
+        [[maybe_unused]] double diffusion = 0.0;  // sum_j V_j psi_ij . grad_i W_ij
+        for (long s = nl.begin(i); s < nl.end(i); ++s) {
+          const long j = nl.indices[static_cast<std::size_t>(s)];
+          const auto sj = static_cast<std::size_t>(j);
+          const Vector dx = xi - y.x.col(j);
+          const double r = dx.norm();
+          const Vector grad_w = kernel_.gradient_factor(r) * dx;  // grad_{x_i} W(x_i - x_j)
+          force.noalias() += volume_[j] * ((stress_[sj] - stress_[si]) * gradient_[si](kernel_.value(r), grad_w));
+          if constexpr (Diffusion) diffusion += diffusion_.pair(y, i, j, dx, r * r, grad_w, volume_[j]);
         }
+        dydt.v.col(i) = force / y.rho[i];
+        if constexpr (Diffusion) dydt.rho[i] += diffusion_.coefficient() * diffusion;
       }
-      dydt.v.col(i) = force / y.rho[i];
     }
   }
 
@@ -345,12 +348,108 @@ class CorrectedSph final : public Formulation<Dim> {
     return true;
   }
 
-  /// grad v_i of eq. (33) from the last evaluation ((grad v)_ab = d v_a / d x_b).
+  /// grad v_i of eq. (33) from the last evaluation ((grad v)_ab = d v_a / d x_b); zero for wall
+  /// particles inside the sums, whose own velocity gradient is not used.
   [[nodiscard]] const std::vector<Matrix>& velocity_gradients() const { return velocity_gradient_; }
   /// The corrected gradient data of every particle from the last evaluation.
   [[nodiscard]] const std::vector<CorrectedGradient<Dim>>& corrected_gradients() const { return gradient_; }
 
  private:
+  /// rho_i dv_i/dt = -sum_j V_j T_j G_ji (eq. 30, variational), from weighted_stress_ and
+  /// weighted_shepard_, and with the density diffusion on its D_i added to drho_i/dt, with the
+  /// particles of a block in SIMD lanes (neighbour/neighbour_tiles.hpp; issue 13 item 1), as
+  /// standard SPH's pass: each lane sums its particle's terms over its list in the list's order,
+  /// the terms of the per-particle loop this replaced in the same order (GCC contracts them into
+  /// FMAs differently in vector code: the results agree to round-off, paper/performance.md). The
+  /// list holds i itself, whose W(0) term counts once; a padding step (which repeats i) is masked
+  /// through W, as in the correction sweep (its D_i term is an exact zero: dx = 0).
+  void tiled_variational_momentum(const ConstStateView<Dim>& y, const NeighbourList& list, StateView<Dim>& dydt) {
+    constexpr int L = kPairLanes;
+    static_assert(sizeof(Matrix) == Dim * Dim * sizeof(double) && sizeof(Vector) == Dim * sizeof(double),
+                  "the weighted stresses are read as packed arrays");
+    const double* const x_all = y.x.data();
+    const double* const ws_all = weighted_stress_.front().data();  // column-major: (a, b) at a + Dim b
+    const double* const wsh_all = weighted_shepard_.front().data();
+    [[maybe_unused]] const double* const volume_all = volume_.data();
+    [[maybe_unused]] const double* const rho_all = y.rho.data();
+    [[maybe_unused]] const double* const g_all = diffusion_gradients();
+    [[maybe_unused]] const long moving = model_.moving_particles();
+    [[maybe_unused]] const double eta2 = diffusion_eta2();
+    const Kernel kernel_all = kernel_;
+    tiles_.for_each(y.particles(), [&](const NeighbourTile<L>& t) {
+      const double* __restrict const x = x_all;
+      const double* __restrict const ws = ws_all;
+      const double* __restrict const wsh = wsh_all;
+      [[maybe_unused]] const double* __restrict const volume = volume_all;
+      [[maybe_unused]] const double* __restrict const rho = rho_all;
+      [[maybe_unused]] const double* __restrict const g = g_all;
+      const Kernel kernel = kernel_all;
+      double xi[Dim][L], force[Dim][L], count[L];
+      [[maybe_unused]] double rhoi[L], gi[Dim][L], diffusion[L];
+      load_lanes<Dim>(t, x, xi);
+      if constexpr (Diffusion) load_lanes<Dim>(t, g, gi);
+      for (int l = 0; l < L; ++l) {
+        count[l] = static_cast<double>(list.end(t.i[l]) - list.begin(t.i[l]));
+        for (int a = 0; a < Dim; ++a) force[a][l] = 0.0;
+        if constexpr (Diffusion) {
+          rhoi[l] = rho[t.i[l]];
+          diffusion[l] = 0.0;
+        }
+      }
+      for (int s = 0; s < t.width; ++s) {
+        const ParticleIndex* const js = t.j + s * L;
+        const double step = static_cast<double>(s);
+#pragma omp simd
+        for (int l = 0; l < L; ++l) {
+          const long j = js[l];
+          double dx[Dim];
+#pragma GCC unroll 3
+          for (int k = 0; k < Dim; ++k) dx[k] = xi[k][l] - x[Dim * j + k];
+          double r2 = dx[0] * dx[0];
+#pragma GCC unroll 3
+          for (int k = 1; k < Dim; ++k) r2 += dx[k] * dx[k];
+          const double r = std::sqrt(r2);
+          const double w = (step < count[l] ? 1.0 : 0.0) * kernel.value(r);
+          const double gf = kernel.gradient_factor(r);
+          double grad_w[Dim];
+#pragma GCC unroll 3
+          for (int k = 0; k < Dim; ++k) grad_w[k] = gf * dx[k];
+#pragma GCC unroll 3
+          for (int a = 0; a < Dim; ++a) {
+            double p = ws[Dim * Dim * j + a] * grad_w[0];
+#pragma GCC unroll 3
+            for (int b = 1; b < Dim; ++b) p += ws[Dim * Dim * j + a + Dim * b] * grad_w[b];
+            force[a][l] += p + w * wsh[Dim * j + a];
+          }
+          if constexpr (Diffusion) {
+            // density_diffusion_antuono2010.hpp, pair(): a wall particle j takes lane i's gradient.
+            const long jg = j < moving ? j : static_cast<long>(t.i[l]);
+            const double c = -2.0 * (rho[j] - rhoi[l]) / (r2 + eta2);
+            double pd = (c * dx[0] - (gi[0][l] + g[Dim * jg])) * grad_w[0];
+#pragma GCC unroll 3
+            for (int k = 1; k < Dim; ++k) pd += (c * dx[k] - (gi[k][l] + g[Dim * jg + k])) * grad_w[k];
+            diffusion[l] += volume[j] * pd;
+          }
+        }
+      }
+      for (int l = 0; l < t.lanes; ++l) {
+        const long i = t.first + l;
+        for (int a = 0; a < Dim; ++a) dydt.v(a, i) = force[a][l] / y.rho[i];
+        if constexpr (Diffusion) dydt.rho[i] += diffusion_.coefficient() * diffusion[l];
+      }
+    });
+  }
+
+  /// The density diffusion's renormalised gradients (Dim x n, particle-major), or null without it.
+  [[nodiscard]] const double* diffusion_gradients() const {
+    if constexpr (Diffusion) return diffusion_.density_gradients().data();
+    else return nullptr;
+  }
+  [[nodiscard]] double diffusion_eta2() const {
+    if constexpr (Diffusion) return diffusion_.eta2();
+    else return 0.0;
+  }
+
   const SphModel<Dim>& model_;
   double mu_;
   Kernel kernel_;

@@ -112,7 +112,8 @@ class StandardCorrectedSph final : public Formulation<Dim> {
   StandardCorrectedSph(const SphModel<Dim>& model, const StandardCorrectedSphParameters& p)
       : model_(model), kernel_(model.h), correction_(kernel_, p.correction.blend()),
         volume_(model.particles()), pr_(model.particles()), step_volume_(model.particles()), viscosity_(p.viscosity, model.h, model.particles(), model.eos),
-        gradient_(static_cast<std::size_t>(model.particles())), diffusion_(p.diffusion, model) {}
+        gradient_(static_cast<std::size_t>(model.particles())),
+        packed_(static_cast<std::size_t>(kPacked * model.particles())), diffusion_(p.diffusion, model) {}
 
   [[nodiscard]] const char* name() const override { return "standard-corrected"; }
 
@@ -133,43 +134,21 @@ class StandardCorrectedSph final : public Formulation<Dim> {
     counters_ =
         compute_corrected_gradients(correction_, y, nl, tiles_, volume_, gradient_, model_.moving_particles(), diffusion_);
 
+    // Each particle's A_i / S_i and A_i grad S_i / S_i^2, packed for the pair pass's gathers.
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) {
-      const CorrectedGradient<Dim>& gi = gradient_[static_cast<std::size_t>(i)];
-      Vector acc = Vector::Zero();
-      double div = 0.0;  // sum_j V_j (v_j - v_i) . G_ij
-      [[maybe_unused]] double diffusion = 0.0;  // sum_j V_j psi_ij . grad_i W_ij
-      const auto xi = y.x.col(i);
-      const auto vi = y.v.col(i);
-      for (long s = nl.begin(i); s < nl.end(i); ++s) {
-        const long j = nl.indices[static_cast<std::size_t>(s)];
-        const Vector dx = xi - y.x.col(j);
-        const double r2 = dx.squaredNorm();
-        const double r = std::sqrt(r2);
-        const double w = kernel_.value(r);
-        const Vector grad_w = kernel_.gradient_factor(r) * dx;  // grad_{x_i} W(x_i - x_j)
-        const Vector gij = gi(w, grad_w);
-        const Vector dv = y.v.col(j) - vi;
-        double coeff = pr_[i] + pr_[j];
-        if constexpr (Viscosity::enabled)  // v_ij . x_ij = -dv . dx in eq. (24)-(26)
-          coeff += viscosity_.pair(i, j, -dv.dot(dx), r2, y.rho[i], y.rho[j]);
-        if constexpr (PairGradient == CorrectedPairGradient::collocation) {
-          acc -= (m[j] * coeff) * gij;
-        } else {
-          // G_ji, the gradient at x_j of i's kernel: grad_{x_j} W(x_j - x_i) = -grad_w.
-          const CorrectedGradient<Dim>& gj = gradient_[static_cast<std::size_t>(j)];
-          const Vector gji = gj(w, -grad_w);
-          if constexpr (PairGradient == CorrectedPairGradient::antisymmetric) acc -= (0.5 * m[j] * coeff) * (gij - gji);
-          else acc += (m[j] * coeff) * gji;
-        }
-        div += volume_[j] * dv.dot(gij);
-        if constexpr (Diffusion) diffusion += diffusion_.pair(y, i, j, dx, r2, grad_w, volume_[j]);
+      const CorrectedGradient<Dim>& g = gradient_[static_cast<std::size_t>(i)];
+      double* const out = packed_.data() + kPacked * i;
+      for (int a = 0; a < Dim; ++a) {
+        for (int c = 0; c < Dim; ++c) out[Dim * a + c] = g.scaled_correction(a, c);
+        out[Dim * Dim + a] = g.shepard_term[a];
       }
-      dydt.v.col(i) = acc;
-      dydt.rho[i] = -y.rho[i] * div;
-      if constexpr (Diffusion) dydt.rho[i] += diffusion_.coefficient() * diffusion;
-      dydt.x.col(i) = vi;
     }
+
+    if (viscosity_.pair_constants().smooth)
+      tiled_pass<true>(y, nl, dydt);
+    else
+      tiled_pass<false>(y, nl, dydt);
   }
 
   [[nodiscard]] std::vector<std::string> counter_names() const override { return correction_counter_names(); }
@@ -193,6 +172,157 @@ class StandardCorrectedSph final : public Formulation<Dim> {
   [[nodiscard]] const std::vector<CorrectedGradient<Dim>>& corrected_gradients() const { return gradient_; }
 
  private:
+  // A_i / S_i (row-major) then A_i grad S_i / S_i^2, per particle: G_ij = (A_i / S_i) grad_w - W_ij (A_i grad S_i / S_i^2).
+  static constexpr int kPacked = Dim * Dim + Dim;
+
+  /// The pair sums of eq. (34), (35) (+ D_i) with the particles of a block in SIMD lanes
+  /// (neighbour/neighbour_tiles.hpp; issue 13 item 1), as standard SPH's tiled pass: each lane
+  /// sums its particle's pair terms over its list in the list's order, the terms of the
+  /// per-particle loop this replaced in the same order (GCC contracts them into FMAs differently
+  /// in vector code: the results agree to round-off, paper/performance.md). A padding step
+  /// (the lane's particle again) is masked through W_ij, so that G_ij = G_ji = 0 there and every
+  /// term is an exact zero; the list's own self pair counts as before.
+  template <bool SmoothSwitch>
+  void tiled_pass(const ConstStateView<Dim>& y, const NeighbourList& list, StateView<Dim>& dydt) {
+    constexpr int L = kPairLanes;
+    constexpr int P = kPacked;
+    const double* const x_all = y.x.data();
+    const double* const v_all = y.v.data();
+    const double* const rho_all = y.rho.data();
+    const double* const m_all = model_.mass.data();
+    const double* const pr_all = pr_.data();
+    const double* const volume_all = volume_.data();
+    const double* const packed_all = packed_.data();
+    [[maybe_unused]] const double* const c_all = viscosity_.sound_speeds();
+    [[maybe_unused]] const auto viscosity_constants = viscosity_.pair_constants();
+    [[maybe_unused]] const double* const gradient_all = diffusion_gradients();
+    [[maybe_unused]] const long moving = model_.moving_particles();
+    [[maybe_unused]] const double eta2 = diffusion_eta2();
+    const Kernel kernel_all = kernel_;
+    tiles_.for_each(y.particles(), [&](const NeighbourTile<L>& t) {
+      // Local copies: the vectoriser does not analyse loads through the closure's references.
+      const double* __restrict const x = x_all;
+      const double* __restrict const v = v_all;
+      const double* __restrict const rho = rho_all;
+      const double* __restrict const m = m_all;
+      const double* __restrict const pr = pr_all;
+      const double* __restrict const volume = volume_all;
+      const double* __restrict const packed = packed_all;
+      [[maybe_unused]] const double* __restrict const c = c_all;
+      [[maybe_unused]] const double* __restrict const g = gradient_all;
+      [[maybe_unused]] const auto viscosity = viscosity_constants;
+      const Kernel kernel = kernel_all;
+      double xi[Dim][L], vi[Dim][L], ai[P][L], acc[Dim][L], div[L], pri[L], rhoi[L], count[L];
+      [[maybe_unused]] double ci[L], gi[Dim][L], diffusion[L];
+      load_lanes<Dim>(t, x, xi);
+      load_lanes<Dim>(t, v, vi);
+      if constexpr (Diffusion) load_lanes<Dim>(t, g, gi);
+      for (int l = 0; l < L; ++l) {
+        const long i = t.i[l];
+        for (int k = 0; k < P; ++k) ai[k][l] = packed[P * i + k];
+        for (int k = 0; k < Dim; ++k) acc[k][l] = 0.0;
+        div[l] = 0.0;  // sum_j V_j (v_j - v_i) . G_ij
+        pri[l] = pr[i];
+        rhoi[l] = rho[i];
+        count[l] = static_cast<double>(list.end(i) - list.begin(i));
+        if constexpr (Viscosity::enabled) ci[l] = c[i];
+        if constexpr (Diffusion) diffusion[l] = 0.0;
+      }
+      for (int s = 0; s < t.width; ++s) {
+        const ParticleIndex* const js = t.j + s * L;
+        const double step = static_cast<double>(s);
+#pragma omp simd
+        for (int l = 0; l < L; ++l) {
+          const long j = js[l];
+          double dx[Dim];
+#pragma GCC unroll 3
+          for (int k = 0; k < Dim; ++k) dx[k] = xi[k][l] - x[Dim * j + k];
+          double r2 = dx[0] * dx[0];
+#pragma GCC unroll 3
+          for (int k = 1; k < Dim; ++k) r2 += dx[k] * dx[k];
+          const double r = std::sqrt(r2);
+          const double w = (step < count[l] ? 1.0 : 0.0) * kernel.value(r);
+          const double gf = kernel.gradient_factor(r);
+          double grad_w[Dim];  // grad_{x_i} W(x_i - x_j)
+#pragma GCC unroll 3
+          for (int k = 0; k < Dim; ++k) grad_w[k] = gf * dx[k];
+          double gij[Dim];
+#pragma GCC unroll 3
+          for (int a = 0; a < Dim; ++a) {
+            double q = ai[Dim * a][l] * grad_w[0];
+#pragma GCC unroll 3
+            for (int b = 1; b < Dim; ++b) q += ai[Dim * a + b][l] * grad_w[b];
+            gij[a] = q - w * ai[Dim * Dim + a][l];
+          }
+          double dv[Dim];
+#pragma GCC unroll 3
+          for (int k = 0; k < Dim; ++k) dv[k] = v[Dim * j + k] - vi[k][l];
+          double coeff = pri[l] + pr[j];
+          if constexpr (Viscosity::enabled) {  // v_ij . x_ij = -dv . dx in eq. (24)-(26)
+            double dvdx = dv[0] * dx[0];
+#pragma GCC unroll 3
+            for (int k = 1; k < Dim; ++k) dvdx += dv[k] * dx[k];
+            coeff += viscosity.template pair_with<SmoothSwitch>(ci[l], c[j], -dvdx, r2, rhoi[l], rho[j]);
+          }
+          if constexpr (PairGradient == CorrectedPairGradient::collocation) {
+            const double mc = m[j] * coeff;
+#pragma GCC unroll 3
+            for (int a = 0; a < Dim; ++a) acc[a][l] -= mc * gij[a];
+          } else {
+            // G_ji, the gradient at x_j of i's kernel: grad_{x_j} W(x_j - x_i) = -grad_w.
+            double gji[Dim];
+#pragma GCC unroll 3
+            for (int a = 0; a < Dim; ++a) {
+              double q = packed[P * j + Dim * a] * -grad_w[0];
+#pragma GCC unroll 3
+              for (int b = 1; b < Dim; ++b) q += packed[P * j + Dim * a + b] * -grad_w[b];
+              gji[a] = q - w * packed[P * j + Dim * Dim + a];
+            }
+            if constexpr (PairGradient == CorrectedPairGradient::antisymmetric) {
+              const double mc = 0.5 * m[j] * coeff;
+#pragma GCC unroll 3
+              for (int a = 0; a < Dim; ++a) acc[a][l] -= mc * (gij[a] - gji[a]);
+            } else {
+              const double mc = m[j] * coeff;
+#pragma GCC unroll 3
+              for (int a = 0; a < Dim; ++a) acc[a][l] += mc * gji[a];
+            }
+          }
+          double dvg = dv[0] * gij[0];
+#pragma GCC unroll 3
+          for (int k = 1; k < Dim; ++k) dvg += dv[k] * gij[k];
+          div[l] += volume[j] * dvg;
+          if constexpr (Diffusion) {
+            // density_diffusion_antuono2010.hpp, pair(): a wall particle j takes lane i's gradient.
+            const long jg = j < moving ? j : static_cast<long>(t.i[l]);
+            const double a = -2.0 * (rho[j] - rhoi[l]) / (r2 + eta2);
+            double pd = (a * dx[0] - (gi[0][l] + g[Dim * jg])) * grad_w[0];
+#pragma GCC unroll 3
+            for (int k = 1; k < Dim; ++k) pd += (a * dx[k] - (gi[k][l] + g[Dim * jg + k])) * grad_w[k];
+            diffusion[l] += volume[j] * pd;
+          }
+        }
+      }
+      for (int l = 0; l < t.lanes; ++l) {
+        const long i = t.first + l;
+        for (int k = 0; k < Dim; ++k) dydt.v(k, i) = acc[k][l];
+        dydt.rho[i] = -y.rho[i] * div[l];
+        if constexpr (Diffusion) dydt.rho[i] += diffusion_.coefficient() * diffusion[l];
+        dydt.x.col(i) = y.v.col(i);
+      }
+    });
+  }
+
+  /// The density diffusion's renormalised gradients (Dim x n, particle-major), or null without it.
+  [[nodiscard]] const double* diffusion_gradients() const {
+    if constexpr (Diffusion) return diffusion_.density_gradients().data();
+    else return nullptr;
+  }
+  [[nodiscard]] double diffusion_eta2() const {
+    if constexpr (Diffusion) return diffusion_.eta2();
+    else return 0.0;
+  }
+
   const SphModel<Dim>& model_;
   Kernel kernel_;
   GradientCorrection<Dim, Kernel> correction_;
@@ -200,6 +330,7 @@ class StandardCorrectedSph final : public Formulation<Dim> {
   Eigen::VectorXd step_volume_;  // V_j at the time-step rule's state (signal_amplification)
   Viscosity viscosity_;
   std::vector<CorrectedGradient<Dim>> gradient_;
+  std::vector<double> packed_;  // kPacked a particle: A_i / S_i and A_i grad S_i / S_i^2 of gradient_
   CorrectionCounters counters_;
   DensityDiffusionTerm<Dim, Diffusion> diffusion_;
   TiledNeighbourList<kPairLanes> tiles_;  // of the last list swept (an evaluation's or the step rule's)
