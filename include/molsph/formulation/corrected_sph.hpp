@@ -255,7 +255,10 @@ class CorrectedSph final : public Formulation<Dim> {
         volume_(model.particles()), pressure_(model.particles()), step_volume_(model.particles()),
         gradient_(static_cast<std::size_t>(model.particles())),
         velocity_gradient_(static_cast<std::size_t>(model.particles()), Matrix::Zero()),
-        stress_(static_cast<std::size_t>(model.particles()), Matrix::Zero()),
+        // The stresses are kept only where the momentum pass reads them (collocation); the
+        // variational form reads their weighted products (about 64 B a particle saved over a run,
+        // with the energy-rate probe's second formulation).
+        stress_(Form == CorrectedMomentum::collocation ? static_cast<std::size_t>(model.particles()) : 0, Matrix::Zero()),
         weighted_stress_(Form == CorrectedMomentum::variational ? gradient_.size() : 0),
         weighted_shepard_(Form == CorrectedMomentum::variational ? gradient_.size() : 0),
         diffusion_(p.diffusion, model) {}
@@ -295,14 +298,16 @@ class CorrectedSph final : public Formulation<Dim> {
       // front into the floor (dx = 0.1 and 0.05, t = 0.48 s, with alpha = 0.1's viscosity). The
       // no-slip condition acts through the fluid's own velocity gradients, which see v_w = 0.
       const double viscous = i < moving ? mu : 0.0;
-      stress_[si] = 2.0 * viscous * strain_rate;
-      stress_[si].diagonal().array() -= pressure_[i] + (2.0 / 3.0) * viscous * div_v;
+      Matrix stress = 2.0 * viscous * strain_rate;
+      stress.diagonal().array() -= pressure_[i] + (2.0 / 3.0) * viscous * div_v;
       dydt.rho[i] = -y.rho[i] * div_v;
       dydt.x.col(i) = y.v.col(i);
       if constexpr (Form == CorrectedMomentum::variational) {
         // V_j T_j A_j / S_j and V_j T_j A_j grad S_j / S_j^2: the two parts of V_j T_j G_ji.
-        weighted_stress_[si] = volume_[i] * stress_[si] * g.scaled_correction;
-        weighted_shepard_[si] = volume_[i] * stress_[si] * g.shepard_term;
+        weighted_stress_[si] = volume_[i] * stress * g.scaled_correction;
+        weighted_shepard_[si] = volume_[i] * stress * g.shepard_term;
+      } else {
+        stress_[si] = stress;
       }
     }
 
@@ -457,7 +462,7 @@ class CorrectedSph final : public Formulation<Dim> {
   Eigen::VectorXd volume_, pressure_;
   Eigen::VectorXd step_volume_;  // V_j at the time-step rule's state (signal_amplification)
   std::vector<CorrectedGradient<Dim>> gradient_;
-  std::vector<Matrix> velocity_gradient_, stress_;
+  std::vector<Matrix> velocity_gradient_, stress_;  // stress_: collocation only
   std::vector<Matrix> weighted_stress_;
   std::vector<Vector> weighted_shepard_;
   CorrectionCounters counters_;
