@@ -427,13 +427,15 @@ class CorrectedSph final : public Formulation<Dim> {
             force[a][l] += p + w * wsh[Dim * j + a];
           }
           if constexpr (Diffusion) {
-            // density_diffusion_antuono2010.hpp, pair(): a wall particle j takes lane i's gradient.
+            // A wall particle j takes lane i's gradient (DensityDiffusionAntuono2010::pair() says why).
             const long jg = j < moving ? j : static_cast<long>(t.i[l]);
-            const double c = -2.0 * (rho[j] - rhoi[l]) / (r2 + eta2);
-            double pd = (c * dx[0] - (gi[0][l] + g[Dim * jg])) * grad_w[0];
+            double gil[Dim], gjl[Dim];
 #pragma GCC unroll 3
-            for (int k = 1; k < Dim; ++k) pd += (c * dx[k] - (gi[k][l] + g[Dim * jg + k])) * grad_w[k];
-            diffusion[l] += volume[j] * pd;
+            for (int k = 0; k < Dim; ++k) {
+              gil[k] = gi[k][l];
+              gjl[k] = g[Dim * jg + k];
+            }
+            diffusion[l] += antuono2010_lane_term<Dim>(dx, r2, grad_w, rhoi[l], rho[j], gil, gjl, volume[j], eta2);
           }
         }
       }

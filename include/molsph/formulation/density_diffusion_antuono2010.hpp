@@ -145,6 +145,23 @@ class DensityDiffusionAntuono2010 {
   Eigen::Matrix<double, Dim, Eigen::Dynamic> gradient_;
 };
 
+/// DensityDiffusionAntuono2010::pair() for one SIMD lane of a tiled pair pass
+/// (neighbour/neighbour_tiles.hpp), with the same operations in the same order: dx = x_i - x_j,
+/// r2 = |dx|^2 and grad_w = grad_i W_ij of the lane's pair, g_i the lane's <grad rho>^L_i, g_j the
+/// gradient pair() takes for j (j's own for a fluid particle, the lane's for a wall particle
+/// inside the sums). Arrays, not pointers into the lanes: GCC vectorises the caller's lane loop
+/// only so (a strided pointer into the lanes measured 1.3-1.4x slower, on a loaded machine).
+template <int Dim>
+[[nodiscard]] inline double antuono2010_lane_term(const double (&dx)[Dim], double r2, const double (&grad_w)[Dim],
+                                                  double rho_i, double rho_j, const double (&g_i)[Dim],
+                                                  const double (&g_j)[Dim], double volume_j, double eta2) {
+  const double a = -2.0 * (rho_j - rho_i) / (r2 + eta2);  // psi_ij = a dx - (g_i + g_j), x_j - x_i = -dx
+  double pd = (a * dx[0] - (g_i[0] + g_j[0])) * grad_w[0];
+#pragma GCC unroll 3
+  for (int k = 1; k < Dim; ++k) pd += (a * dx[k] - (g_i[k] + g_j[k])) * grad_w[k];
+  return volume_j * pd;
+}
+
 /// The empty stand-in a formulation holds when the term is off (nothing stored, nothing run).
 struct NoDensityDiffusion {
   template <class... Args>

@@ -200,14 +200,15 @@ class StandardSph final : public Formulation<Dim> {
           for (int k = 1; k < Dim; ++k) ug += (ui[k][l] - ut[Dim * j + k]) * grad[k];
           div[l] += volume[j] * ug;
           if constexpr (Diffusion) {
-            // psi_ij = -2 (rho_j - rho_i) dx / (r^2 + eta^2) - (<grad rho>_i + <grad rho>_j), dx = x_i - x_j;
-            // a wall particle j takes lane i's gradient (pair() says why).
+            // A wall particle j takes lane i's gradient (DensityDiffusionAntuono2010::pair() says why).
             const long jg = j < moving ? j : static_cast<long>(t.i[l]);
-            const double a = -2.0 * (rho[j] - rhoi[l]) / (r2 + eta2);
-            double pd = (a * dx[0] - (gi[0][l] + g[Dim * jg])) * grad[0];
+            double gil[Dim], gjl[Dim];
 #pragma GCC unroll 3
-            for (int k = 1; k < Dim; ++k) pd += (a * dx[k] - (gi[k][l] + g[Dim * jg + k])) * grad[k];
-            diffusion[l] += volume[j] * pd;
+            for (int k = 0; k < Dim; ++k) {
+              gil[k] = gi[k][l];
+              gjl[k] = g[Dim * jg + k];
+            }
+            diffusion[l] += antuono2010_lane_term<Dim>(dx, r2, grad, rhoi[l], rho[j], gil, gjl, volume[j], eta2);
           }
         }
       }
