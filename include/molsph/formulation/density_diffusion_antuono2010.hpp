@@ -149,8 +149,10 @@ class DensityDiffusionAntuono2010 {
 /// (neighbour/neighbour_tiles.hpp), with the same operations in the same order: dx = x_i - x_j,
 /// r2 = |dx|^2 and grad_w = grad_i W_ij of the lane's pair, g_i the lane's <grad rho>^L_i, g_j the
 /// gradient pair() takes for j (j's own for a fluid particle, the lane's for a wall particle
-/// inside the sums). Arrays, not pointers into the lanes: GCC vectorises the caller's lane loop
-/// only so (a strided pointer into the lanes measured 1.3-1.4x slower, on a loaded machine).
+/// inside the sums). Arrays, not a strided pointer into the lane registers: with the arrays the
+/// tiled passes compile to the vector code of the inline sums they replaced (the same counts of
+/// ymm instructions and divisions); the pointer version measured 1.3-1.4x slower in runs on a
+/// loaded machine.
 template <int Dim>
 [[nodiscard]] inline double antuono2010_lane_term(const double (&dx)[Dim], double r2, const double (&grad_w)[Dim],
                                                   double rho_i, double rho_j, const double (&g_i)[Dim],
